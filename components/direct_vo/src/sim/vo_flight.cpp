@@ -107,6 +107,7 @@ VoFlightReport run_vo_flight(const VoFlightOptions& o) {
   double cov_sum = 0.0, cov_conf_sum = 0.0;
   std::size_t cov_n = 0;
   cv::Mat kf_true_depth, last_est, last_var;
+  Eigen::Isometry3d T_wkf_true = Eigen::Isometry3d::Identity();
   std::vector<Eigen::Vector3d> true_pos, est_pos;
   world::RenderedFrame frame;
   for (int i = 0; i < n_frames; ++i) {
@@ -159,7 +160,23 @@ VoFlightReport run_vo_flight(const VoFlightOptions& o) {
       std::fprintf(stderr, "keyframe before frame %d: sq [1,5] %.0f [5,10] %.0f m^2, %zu gross\n", i, sq15, sq510, worst.size());
       for (std::size_t k = 0; k < std::min<std::size_t>(worst.size(), 6); ++k) std::fprintf(stderr, "   %s\n", worst[k].second.c_str());
     }
-    if (r.is_new_keyframe) frame.depth_m.copyTo(kf_true_depth);
+    if (r.is_new_keyframe) {
+      frame.depth_m.copyTo(kf_true_depth);
+      T_wkf_true = T_wc_true;
+    }
+    if (o.on_depth && vo.has_keyframe()) {
+      VoDepthSample sample;
+      sample.frame_t_ns = ns(t);
+      sample.keyframe_id = vo.keyframe_id();
+      sample.is_new_keyframe = r.is_new_keyframe;
+      sample.inv_depth_per_m = vo.keyframe_inv_depth_per_m();
+      sample.inv_depth_var = vo.keyframe_inv_depth_var();
+      sample.camera = vo.camera();
+      sample.T_world_keyframe_est = vo.T_world_keyframe();
+      sample.T_world_keyframe_true = T_wkf_true;
+      sample.keyframe_true_depth_m = kf_true_depth.clone();
+      o.on_depth(sample);
+    }
     if (o.trace_keyframes) {
       last_est = vo.keyframe_depth_m();
       last_var = vo.keyframe_inv_depth_var();

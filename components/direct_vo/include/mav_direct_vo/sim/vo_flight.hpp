@@ -6,6 +6,7 @@
 // renderer's true depth, tracking losses and per-frame time. `mav eval vo` / `mav bench vo`
 // (components/tools) sit on top of run_vo_flight() / run_vo_benchmark().
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,21 @@
 #include "mav_world/pinhole_camera.hpp"
 
 namespace mav::direct_vo::sim {
+
+/// What the VO hands the mapper after a frame: the current keyframe's semi-dense inverse depth
+/// and variance (CV_32FC1; NaN where there is no estimate, as DirectVo returns them; the DDS
+/// node writes 0 there instead), the undistorted camera, and the keyframe's camera pose
+/// (x right, y down, z forward) both as the VO estimates it and as it truly was.
+struct VoDepthSample {
+  std::int64_t frame_t_ns = 0;
+  std::uint64_t keyframe_id = 0;
+  bool is_new_keyframe = false;
+  cv::Mat inv_depth_per_m, inv_depth_var;
+  PinholeIntrinsics camera;
+  Eigen::Isometry3d T_world_keyframe_est = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_world_keyframe_true = Eigen::Isometry3d::Identity();
+  cv::Mat keyframe_true_depth_m;  ///< the renderer's depth of the keyframe's image
+};
 
 struct VoFlightOptions {
   sensors::PathSpec path;  ///< default: straight 1.5 m/s at 1.5 m
@@ -42,6 +58,9 @@ struct VoFlightOptions {
   /// With trace: at frame dump_frame write a PNG (true depth | estimate | ratio) to dump_path.
   int dump_frame = -1;
   std::string dump_path;
+  /// Called after every frame once the VO has a keyframe (the mapper's benchmark collects its
+  /// inputs this way); the matrices are fresh copies the callee may keep.
+  std::function<void(const VoDepthSample&)> on_depth;
   /// Settings of the VO; camera and mount are overwritten from `camera` and the default mount.
   DirectVoOptions vo;
 };
