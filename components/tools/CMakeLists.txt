@@ -11,6 +11,7 @@ add_executable(mav
   src/eval_wind_command.cpp
   src/fly_command.cpp
   src/mission_command.cpp
+  src/planner_command.cpp
   src/sysid_command.cpp
   src/main.cpp
   src/stop_signal.cpp
@@ -18,6 +19,6 @@ add_executable(mav
   src/topic_command.cpp
   src/vo_sequence.cpp)
 target_link_libraries(mav PRIVATE mav_runtime mav_runtime_bench mav_introspection mav_launch mav_sensors_core mav_sim_core mav_world_core
-                      mav_evaluation_core mav_geometry_core mav_controller_eval mav_direct_vo_core mav_direct_vo_sim mav_state_estimator_eval
+                      mav_evaluation_core mav_geometry_core mav_controller_eval mav_direct_vo_core mav_direct_vo_sim mav_planner_core mav_state_estimator_eval
                       nlohmann_json::nlohmann_json CLI11::CLI11)
 

@@ -251,6 +251,11 @@ class VoComponent final : public runtime::Component {
                         << track_status_name(r.tracking.status) << ")";
       }
       previous_status_ = r.status;
+      if (vo.has_keyframe() && vo.keyframe_id() != keyframe_id_seen_) {
+        // A new keyframe is made from the frame just processed: its pose is at this stamp.
+        keyframe_id_seen_ = vo.keyframe_id();
+        keyframe_t_ns_ = frame.t_ns;
+      }
       publish_pose(r);
       const bool depth_due = r.is_new_keyframe ||
                              frame.t_ns - last_depth_ns_ >= static_cast<std::int64_t>(1e9 / options_.depth_rate_hz);
@@ -298,6 +303,7 @@ class VoComponent final : public runtime::Component {
     m.header().seq(depth_seq_++);
     m.header().frame_id("cam_front");
     m.keyframe_id(static_cast<std::uint32_t>(vo.keyframe_id()));
+    m.keyframe_t_ns(keyframe_t_ns_);
     m.width(static_cast<std::uint32_t>(inv.cols));
     m.height(static_cast<std::uint32_t>(inv.rows));
     m.fx_px(cam.fx);
@@ -336,6 +342,8 @@ class VoComponent final : public runtime::Component {
   VoStatus last_status_ = VoStatus::kInitialising, previous_status_ = VoStatus::kInitialising;
   std::int64_t last_depth_ns_ = std::numeric_limits<std::int64_t>::min() / 2;
   std::uint32_t pose_seq_ = 0, depth_seq_ = 0;
+  std::uint64_t keyframe_id_seen_ = 0;
+  std::int64_t keyframe_t_ns_ = 0;
   std::atomic<std::uint64_t>& dropped_busy_;
   std::atomic<std::uint64_t>& decode_failed_;
   std::atomic<std::uint64_t>& waiting_for_camera_info_;

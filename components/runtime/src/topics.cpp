@@ -24,6 +24,7 @@ const std::vector<StreamInfo>& stream_table() {
       {Stream::kVoPoseStamped, "vo/pose_stamped", "geometry_msgs::msg::dds_::PoseStamped_", "state", true},
       {Stream::kDepthMap, "vo/depth", "mav::msg::dds_::DepthMap_", "bulk", true},
       {Stream::kOccupancyMap, "map/octomap", "mav::msg::dds_::OccupancyMap_", "bulk", true},
+      {Stream::kObstacleMap, "map/obstacles", "mav::msg::dds_::ObstacleMap_", "bulk", true},
       {Stream::kTrajectory, "plan/trajectory", "mav::msg::dds_::Trajectory_", "command", true},
       {Stream::kPlannedPath, "plan/path", "nav_msgs::msg::dds_::Path_", "state", true},
       {Stream::kAttitudeCommand, "control/attitude", "mav::msg::dds_::AttitudeCommand_", "command", true},

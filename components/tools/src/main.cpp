@@ -10,6 +10,7 @@
 #include "mav_config/config.hpp"
 #include "mav_launch/launch_command.hpp"
 #include "mav_runtime/paths.hpp"
+#include "planner_command.hpp"
 #include "topic_command.hpp"
 
 int main(int argc, char** argv) {
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   mav::tools::register_sysid_command(app);
   mav::tools::register_mission_command(app);
   mav::tools::register_fly_command(app);
+  mav::tools::register_planner_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Error& e) {

@@ -25,6 +25,7 @@ enum class Stream {
   kVoPoseStamped,      // geometry_msgs/PoseStamped, the same pose for ROS 2 viewers
   kDepthMap,           // mav/DepthMap, inverse depth and variance
   kOccupancyMap,       // mav/OccupancyMap, keyed by hypothesis
+  kObstacleMap,        // mav/ObstacleMap: occupied voxel centres of the local window, for the planner
   kTrajectory,         // mav/Trajectory, planner -> controller
   kPlannedPath,        // nav_msgs/Path, the same trajectory for ROS 2 viewers
   kAttitudeCommand,    // mav/AttitudeCommand, controller -> autopilot / simulator

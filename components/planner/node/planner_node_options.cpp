@@ -1,0 +1,41 @@
+#include "planner_node_options.hpp"
+
+#include <cmath>
+#include <filesystem>
+
+namespace mav::planner {
+
+PlannerNodeOptions PlannerNodeOptions::from_config(const config::Node& node, const std::string& source_dir) {
+  PlannerNodeOptions o;
+  if (!node.is_null()) {
+    node.reject_unknown_keys({"planner", "library", "mode", "goal_w_m", "goal_tolerance_m", "height_w_m",
+                              "max_map_age_s", "state_timeout_s", "heading_from_velocity_above_mps"});
+    if (node.has("planner")) o.planner = PlannerOptions::from_config(node.child("planner"));
+    o.library_file = node.get_string("library", o.library_file);
+    o.mode = node.get_enum("mode", o.mode, {"multi", "single", "reactive", "oracle"});
+    if (node.has("goal_w_m")) {
+      const std::vector<double> g = node.get_double_list("goal_w_m", {}, 2);
+      if (!std::isfinite(g[0]) || !std::isfinite(g[1])) node.fail("goal_w_m", "two finite numbers [x, y]");
+      o.goal_w_m = Eigen::Vector2d(g[0], g[1]);
+    }
+    o.goal_tolerance_m = node.get_double("goal_tolerance_m", o.goal_tolerance_m, {0.1, 100.0});
+    o.height_w_m = node.get_double("height_w_m", o.height_w_m, {0.3, 100.0});
+    o.max_map_age_s = node.get_double("max_map_age_s", o.max_map_age_s, {0.01, 60.0});
+    o.state_timeout_s = node.get_double("state_timeout_s", o.state_timeout_s, {0.01, 10.0});
+    o.heading_from_velocity_above_mps =
+        node.get_double("heading_from_velocity_above_mps", o.heading_from_velocity_above_mps, {0.0, 10.0});
+  }
+  o.set_mode(o.mode);
+  if (std::filesystem::path(o.library_file).is_relative())
+    o.library_file = (std::filesystem::path(source_dir) / o.library_file).lexically_normal().string();
+  o.planner.validate();
+  return o;
+}
+
+void PlannerNodeOptions::set_mode(const std::string& mode_name) {
+  mode = mode_name;
+  // The comparison modes other than multi score the mean map alone (Fig. 9's baselines).
+  planner.hypotheses = mode == "multi" ? HypothesisUse::kMulti : HypothesisUse::kSingle;
+}
+
+}  // namespace mav::planner
