@@ -1,6 +1,7 @@
 # Every host of the simulated system on this machine, over shared memory:
 #   sim host (airframe + world) -> vehicle host (sensor models, state estimator, controller)
-#   -> base station (direct VO, monitor). The vehicle components follow the simulator's clock.
+#   -> base station (direct VO, mapper, planner, monitor): the vehicle flies toward the planner's
+#   goal through the forest. The vehicle and base-station components follow the simulator's clock.
 # mav launch deploy/all_in_one.yaml [--host sim --host vehicle] [--transport udp] [--duration 20]
 domain: 0
 transport: shm
@@ -37,6 +38,18 @@ hosts:
       - name: direct_vo
         component: direct_vo
         config: config/direct_vo/direct_vo.yaml
+        args: [--use-sim-time]
+        restart: on-failure
+        max_restarts: 5
+      - name: mapper
+        component: mapper
+        config: config/mapper/mapper.yaml
+        args: [--use-sim-time]
+        restart: on-failure
+        max_restarts: 5
+      - name: planner
+        component: planner
+        config: config/planner/planner.yaml
         args: [--use-sim-time]
         restart: on-failure
         max_restarts: 5

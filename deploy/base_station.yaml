@@ -1,5 +1,5 @@
-# Base-station host: perception, mapping and planning (mapper and planner come with their issue):
-# the direct VO on the video link and the health monitor.
+# Base-station host: perception, mapping and planning: the direct VO on the video link, the
+# multi-hypothesis mapper, the receding-horizon planner and the health monitor.
 domain: 0
 transport: shm
 qos: config/qos/profiles.xml
@@ -11,6 +11,18 @@ hosts:
         component: direct_vo
         config: config/direct_vo/direct_vo.yaml
         args: [--use-sim-time]   # simulated flight; drop for a real airframe
+        restart: on-failure
+        max_restarts: 5
+      - name: mapper
+        component: mapper
+        config: config/mapper/mapper.yaml
+        args: [--use-sim-time]
+        restart: on-failure
+        max_restarts: 5
+      - name: planner
+        component: planner
+        config: config/planner/planner.yaml
+        args: [--use-sim-time]
         restart: on-failure
         max_restarts: 5
       - name: monitor

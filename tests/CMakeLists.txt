@@ -22,6 +22,8 @@ mav_add_test(controller_node_test SOURCES integration/controller_node_test.cpp D
              LABELS integration TIMEOUT 120)
 mav_add_test(direct_vo_node_test SOURCES integration/direct_vo_node_test.cpp
              DEPS mav_runtime mav_sensors_core mav_test_support LABELS e2e TIMEOUT 180)
+mav_add_test(planning_nodes_test SOURCES integration/planning_nodes_test.cpp
+             DEPS mav_runtime mav_test_support Eigen3::Eigen octomap LABELS integration TIMEOUT 120)
 
 # Flights that run several processes in (simulated) real time and count best-effort streams: run
 # them alone, so a parallel test's load cannot make a loaded 2-core machine drop their samples.

@@ -92,8 +92,29 @@ TEST(CliErrors, DeployFileUnknownComponent) {
                         {deploy, "teleporter", "monitor", "sensors"});
 }
 
+TEST(CliErrors, PlannerRefusesAnEmptyOrCorruptLibrary) {
+  const auto empty = write_file("library_empty.txt", "");
+  const auto cfg_empty = write_file("planner_empty_library.yaml", "library: " + empty + "\n");
+  expect_one_line_error(run_command(bin_dir() + "/mav_planner --config " + cfg_empty), {empty, "library"});
+  // A real library with one sample altered: the checksum no longer matches.
+  const std::string src = std::getenv("MAV_SOURCE_DIR") ? std::getenv("MAV_SOURCE_DIR") : ".";
+  std::string text = mav::test::slurp(src + "/config/planner/library.txt");
+  const std::size_t at = text.find("\nsample 0.25 ");
+  ASSERT_NE(at, std::string::npos);
+  text[at + 13] = text[at + 13] == '1' ? '2' : '1';
+  const auto corrupt = write_file("library_corrupt.txt", text);
+  const auto cfg_corrupt = write_file("planner_corrupt_library.yaml", "library: " + corrupt + "\n");
+  expect_one_line_error(run_command(bin_dir() + "/mav_planner --config " + cfg_corrupt), {corrupt, "checksum"});
+}
+
+TEST(CliErrors, MapperRefusesAnOutOfRangeResolution) {
+  const auto cfg = write_file("mapper_bad.yaml", "mapper:\n  resolution_m: -1\n");
+  expect_one_line_error(run_command(bin_dir() + "/mav_mapper --config " + cfg), {cfg, "mapper.resolution_m", "-1"});
+}
+
 TEST(CliErrors, EveryExecutableHasHelp) {
-  for (const std::string exe : {"mav", "mav_sensors", "mav_monitor", "mav_sim"}) {
+  for (const std::string exe : {"mav", "mav_sensors", "mav_monitor", "mav_sim", "mav_state_estimator", "mav_controller",
+                                 "mav_direct_vo", "mav_mapper", "mav_planner"}) {
     const auto r = run_command(bin_dir() + "/" + exe + " --help");
     EXPECT_EQ(r.exit_code, 0) << exe;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << exe;

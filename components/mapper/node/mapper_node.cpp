@@ -1,0 +1,448 @@
+// mav_mapper: the base station's map (seed Sec. IV-C). Three OctoMaps — the depth map's mean
+// and its nearer and farther interpretation (inverse depth mu +- sigma) — updated from every
+// semi-dense depth map of the direct VO, placed with the vehicle's pose at the keyframe's stamp.
+// Publishes, at every depth map, the occupied voxels around the vehicle for the planner
+// (map/obstacles) and, at a low rate, the three trees in OctoMap's binary form for viewers
+// (map/octomap); `--save DIR` writes them as .bt files that octovis opens when the node stops.
+//
+// Pose: the position and heading come from the vehicle's own state estimate (the frame the
+// controller flies in: receding horizon needs a consistent relative pose, Sec. V-B), the tilt
+// from the VO's keyframe rotation (the state carries no roll/pitch; at the seed's speeds they are
+// a few degrees, and the VO's are gravity-referenced by its level start).
+//
+// Threads: DDS callbacks only copy inputs; one worker integrates the newest depth map (a map
+// that arrives while the worker is busy replaces the waiting one, counted: the planner wants
+// the newest, not all).
+#include <cmath>
+#include <condition_variable>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "mapper_node_options.hpp"
+#include "mav_geometry/pose_history.hpp"
+#include "mav_mapper/multi_hypothesis_map.hpp"
+#include "mav_mappingPubSubTypes.h"
+#include "mav_msgconv/sensor_conversions.hpp"
+#include "mav_perceptionPubSubTypes.h"
+#include "mav_runtime/component.hpp"
+#include "mav_runtime/pubsub.hpp"
+#include "mav_runtime/validators.hpp"
+#include "mav_simPubSubTypes.h"
+#include "mav_statePubSubTypes.h"
+#include "sensor_msgsPubSubTypes.h"
+
+namespace mav::mapper {
+
+namespace {
+
+constexpr std::int64_t kNsPerS = 1'000'000'000;
+
+std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
+
+Eigen::Isometry3d make_pose(const std::array<double, 3>& p, const std::array<double, 4>& q_xyzw) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::Quaterniond(q_xyzw[3], q_xyzw[0], q_xyzw[1], q_xyzw[2]).normalized().toRotationMatrix();
+  T.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+  return T;
+}
+
+double yaw_of(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+/// A depth map waiting for the worker, with what the worker needs to place it.
+struct PendingDepth {
+  DepthFrame frame;               // T_world_cam filled by the worker
+  std::int64_t pose_t_ns = 0;     // the stamp whose pose places it (keyframe or truth frame)
+  Eigen::Matrix3d R_vo_cam = Eigen::Matrix3d::Identity();  // VO input: the tilt's source
+};
+
+template <typename Array>
+bool all_finite(const Array& a) {
+  for (const double v : a) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+/// Fig. 9's baselines as the mapper sees them: reactive = no memory (the latest depth map
+/// alone), oracle = the simulator's true depth at the true pose (dense: every 4th pixel);
+/// multi and single use the configured maps (single differs in the planner only).
+MapperNodeOptions with_mode(MapperNodeOptions o, const std::string& mode) {
+  if (mode == "reactive") o.mapper.memory = false;
+  if (mode == "oracle") {
+    o.input = "truth";
+    o.mapper.pixel_stride = std::max(o.mapper.pixel_stride, 4);
+  }
+  o.mapper.validate();
+  return o;
+}
+
+class MapperComponent final : public runtime::Component {
+ public:
+  MapperComponent(runtime::ComponentContext& ctx, const std::string& save_dir_flag, const std::string& mode_flag)
+      : ctx_(ctx),
+        options_(with_mode(MapperNodeOptions::from_config(ctx.config), mode_flag)),
+        maps_(options_.mapper),
+        integrated_(ctx.counters.get("depth.integrated")),
+        dropped_busy_(ctx.counters.get("depth.dropped_busy")),
+        stale_(ctx.counters.get("depth.stale")),
+        out_of_order_(ctx.counters.get("depth.out_of_order")),
+        no_pose_(ctx.counters.get("depth.no_pose")),
+        wrong_size_(ctx.counters.get("depth.wrong_size")),
+        states_refused_(ctx.counters.get("pose.refused")) {
+    if (!save_dir_flag.empty()) options_.save_dir = save_dir_flag;
+  }
+
+  void start() override {
+    auto& p = ctx_.participant;
+    obstacles_pub_ =
+        runtime::make_publisher<msg::ObstacleMapPubSubType>(p, ctx_.topic(runtime::Stream::kObstacleMap), "bulk");
+    octomap_pub_ =
+        runtime::make_publisher<msg::OccupancyMapPubSubType>(p, ctx_.topic(runtime::Stream::kOccupancyMap), "bulk");
+    camera_info_ = runtime::make_subscriber<sensor_msgs::msg::CameraInfoPubSubType>(
+        p, ctx_.topic(runtime::Stream::kFrontCameraInfo), "latched",
+        [this](const sensor_msgs::msg::CameraInfo& m, const runtime::ReceiveInfo&) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          camera_width_ = static_cast<int>(m.width());
+          camera_height_ = static_cast<int>(m.height());
+          camera_k_ = m.k();
+          have_camera_ = true;
+        },
+        [](const sensor_msgs::msg::CameraInfo& m) { return runtime::check_camera_info(m); });
+    if (options_.input == "vo") {
+      states_ = runtime::make_subscriber<msg::VehicleStatePubSubType>(
+          p, ctx_.topic(runtime::Stream::kState), "state",
+          [this](const msg::VehicleState& m, const runtime::ReceiveInfo&) { on_state(m); },
+          [this](const msg::VehicleState& m) -> std::optional<std::string> {
+            if (m.vehicle_id() != ctx_.vehicle_id) return "state of vehicle '" + m.vehicle_id() + "'";
+            if (!all_finite(m.pos_w_m()) || !std::isfinite(m.yaw_rad())) return "non-finite position or yaw";
+            return std::nullopt;
+          });
+      depth_ = runtime::make_subscriber<msg::DepthMapPubSubType>(
+          p, ctx_.topic(runtime::Stream::kDepthMap), "bulk",
+          [this](const msg::DepthMap& m, const runtime::ReceiveInfo&) { on_depth_map(m); },
+          [this](const msg::DepthMap& m) { return check_depth_map(m); });
+    } else {
+      truth_ = runtime::make_subscriber<msg::GroundTruthPubSubType>(
+          p, ctx_.topic(runtime::Stream::kGroundTruth), "truth",
+          [this](const msg::GroundTruth& m, const runtime::ReceiveInfo&) {
+            std::lock_guard<std::mutex> lock(mutex_);
+            if (poses_.add(m.header().t_ns(), make_pose(m.pos_w_m(), m.quat_w_b())) !=
+                geometry::PoseSampleStatus::kAccepted)
+              ++states_refused_;
+          },
+          [this](const msg::GroundTruth& m) -> std::optional<std::string> {
+            if (m.vehicle_id() != ctx_.vehicle_id) return "ground truth of vehicle '" + m.vehicle_id() + "'";
+            if (!all_finite(m.pos_w_m()) || !all_finite(m.quat_w_b())) return "non-finite pose";
+            return std::nullopt;
+          });
+      true_depth_ = runtime::make_subscriber<sensor_msgs::msg::ImagePubSubType>(
+          p, ctx_.topic(runtime::Stream::kTrueDepth), "bulk",
+          [this](const sensor_msgs::msg::Image& m, const runtime::ReceiveInfo&) { on_true_depth(m); },
+          [](const sensor_msgs::msg::Image& m) -> std::optional<std::string> {
+            if (auto e = runtime::check_image(m)) return e;
+            if (m.encoding() != "32FC1") return "true depth encoding '" + m.encoding() + "', expected 32FC1";
+            return std::nullopt;
+          });
+    }
+    worker_ = std::jthread([this](std::stop_token stop) { work(stop); });
+  }
+
+  void stop() override {
+    worker_.request_stop();
+    cv_.notify_all();
+    if (worker_.joinable()) worker_.join();
+    if (!options_.save_dir.empty()) {
+      try {
+        std::filesystem::create_directories(options_.save_dir);
+        maps_.save_bt(options_.save_dir);
+        ctx_.log.info() << "maps saved to " << options_.save_dir << " (mean.bt near.bt far.bt)";
+      } catch (const std::exception& e) {
+        ctx_.log.error() << "maps not saved to " << options_.save_dir << ": " << e.what();
+      }
+    }
+  }
+
+  runtime::Health health() const override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!have_camera_) return {true, "waiting for the front camera_info"};
+    if (frames_integrated_ == 0) return {true, "no depth map integrated yet"};
+    return {};
+  }
+
+ private:
+  void on_state(const msg::VehicleState& m) {
+    if (!m.valid()) return;
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(m.yaw_rad(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T.translation() = Eigen::Vector3d(m.pos_w_m()[0], m.pos_w_m()[1], m.pos_w_m()[2]);
+    std::lock_guard<std::mutex> lock(mutex_);
+    // The estimator publishes camera-rate and IMU-rate states; equal stamps are the same state.
+    if (poses_.newest_t_ns() && m.header().t_ns() <= *poses_.newest_t_ns()) return;
+    if (poses_.add(m.header().t_ns(), T) != geometry::PoseSampleStatus::kAccepted) ++states_refused_;
+  }
+
+  std::optional<std::string> check_depth_map(const msg::DepthMap& m) const {
+    if (m.vehicle_id() != ctx_.vehicle_id) return "depth map of vehicle '" + m.vehicle_id() + "'";
+    const std::size_t n = static_cast<std::size_t>(m.width()) * m.height();
+    if (m.width() == 0 || m.height() == 0 || m.width() > 8192 || m.height() > 8192)
+      return "depth map size " + std::to_string(m.width()) + "x" + std::to_string(m.height());
+    if (m.inv_depth_per_m().size() != n || m.inv_depth_var().size() != n)
+      return "depth map of " + std::to_string(m.width()) + "x" + std::to_string(m.height()) + " carries " +
+             std::to_string(m.inv_depth_per_m().size()) + " inverse depths and " +
+             std::to_string(m.inv_depth_var().size()) + " variances";
+    if (!std::isfinite(m.fx_px()) || !std::isfinite(m.fy_px()) || m.fx_px() <= 0 || m.fy_px() <= 0 ||
+        !std::isfinite(m.cx_px()) || !std::isfinite(m.cy_px()))
+      return "depth map intrinsics not finite and positive";
+    if (!all_finite(m.keyframe_pos_w_m()) || !all_finite(m.keyframe_quat_w_c())) return "non-finite keyframe pose";
+    return std::nullopt;
+  }
+
+  void on_depth_map(const msg::DepthMap& m) {
+    PendingDepth d;
+    d.frame.t_ns = m.header().t_ns();
+    d.frame.width = static_cast<int>(m.width());
+    d.frame.height = static_cast<int>(m.height());
+    d.frame.fx_px = m.fx_px();
+    d.frame.fy_px = m.fy_px();
+    d.frame.cx_px = m.cx_px();
+    d.frame.cy_px = m.cy_px();
+    d.frame.inv_depth_per_m = cv::Mat(d.frame.height, d.frame.width, CV_32FC1,
+                                      const_cast<float*>(m.inv_depth_per_m().data())).clone();
+    d.frame.inv_depth_var = cv::Mat(d.frame.height, d.frame.width, CV_32FC1,
+                                    const_cast<float*>(m.inv_depth_var().data())).clone();
+    d.pose_t_ns = m.keyframe_t_ns() > 0 ? m.keyframe_t_ns() : m.header().t_ns();
+    d.R_vo_cam = make_pose(m.keyframe_pos_w_m(), m.keyframe_quat_w_c()).linear();
+    offer(std::move(d));
+  }
+
+  void on_true_depth(const sensor_msgs::msg::Image& m) {
+    msgconv::ImageResult r = msgconv::to_gray_or_float(m);
+    if (!r.ok() || r.image.type() != CV_32FC1) return;
+    PendingDepth d;
+    d.frame.t_ns = msgconv::stamp_ns(m.header().stamp());
+    d.frame.width = r.image.cols;
+    d.frame.height = r.image.rows;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!have_camera_) return;
+      d.frame.fx_px = camera_k_[0];
+      d.frame.fy_px = camera_k_[4];
+      d.frame.cx_px = camera_k_[2];
+      d.frame.cy_px = camera_k_[5];
+    }
+    // True depth -> inverse depth with a negligible variance (0 would mean "no estimate"): the
+    // three hypotheses coincide, as they should for an oracle.
+    d.frame.inv_depth_per_m = cv::Mat(r.image.size(), CV_32FC1, cv::Scalar(0.0f));
+    d.frame.inv_depth_var = cv::Mat(r.image.size(), CV_32FC1, cv::Scalar(0.0f));
+    for (int v = 0; v < r.image.rows; ++v) {
+      const float* z = r.image.ptr<float>(v);
+      float* inv = d.frame.inv_depth_per_m.ptr<float>(v);
+      float* var = d.frame.inv_depth_var.ptr<float>(v);
+      for (int u = 0; u < r.image.cols; ++u) {
+        if (std::isfinite(z[u]) && z[u] > 0.0f) {
+          inv[u] = 1.0f / z[u];
+          var[u] = 1e-12f;
+        }
+      }
+    }
+    d.pose_t_ns = d.frame.t_ns;
+    offer(std::move(d));
+  }
+
+  void offer(PendingDepth d) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (pending_) ++dropped_busy_;
+      pending_ = std::move(d);
+    }
+    cv_.notify_one();
+  }
+
+  /// The camera pose of a depth map, or a reason it cannot be placed.
+  std::optional<Eigen::Isometry3d> place(const PendingDepth& d, std::string& why) {
+    const auto T_world_body = poses_.at(d.pose_t_ns, seconds_to_ns(options_.pose_tolerance_s));
+    if (!T_world_body) {
+      why = "no vehicle pose at its stamp";
+      return std::nullopt;
+    }
+    if (options_.input == "truth") return *T_world_body * options_.T_body_cam;
+    // Heading and position from the state; tilt from the VO (see the file comment).
+    const Eigen::Matrix3d R_vo_body = d.R_vo_cam * options_.T_body_cam.linear().transpose();
+    const Eigen::Matrix3d R_tilt =
+        Eigen::AngleAxisd(-yaw_of(R_vo_body), Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_vo_body;
+    Eigen::Isometry3d T = *T_world_body;
+    T.linear() = Eigen::AngleAxisd(yaw_of(T_world_body->linear()), Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_tilt;
+    return T * options_.T_body_cam;
+  }
+
+  void work(std::stop_token stop) {
+    std::int64_t next_octomap_ns = 0, next_crop_ns = 0;
+    while (!stop.stop_requested()) {
+      PendingDepth d;
+      std::optional<Eigen::Isometry3d> T_world_cam;
+      std::string why;
+      int cam_w = 0, cam_h = 0;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        cv_.wait(lock, [&] { return stop.stop_requested() || pending_.has_value(); });
+        if (stop.stop_requested()) return;
+        d = std::move(*pending_);
+        pending_.reset();
+        cam_w = have_camera_ ? camera_width_ : 0;
+        cam_h = have_camera_ ? camera_height_ : 0;
+        const auto newest = poses_.newest_t_ns();
+        if (newest && *newest - d.frame.t_ns > seconds_to_ns(options_.max_depth_age_s)) {
+          ++stale_;
+          log_drop(std::to_string(1e-9 * static_cast<double>(*newest - d.frame.t_ns)) +
+                   " s older than the newest vehicle state (max_depth_age_s " +
+                   config::format_number(options_.max_depth_age_s) + ")");
+          continue;
+        }
+        if (last_integrated_t_ns_ && d.frame.t_ns <= *last_integrated_t_ns_) {
+          ++out_of_order_;
+          log_drop("stamp not after the last integrated one");
+          continue;
+        }
+        T_world_cam = place(d, why);
+      }
+      if (!T_world_cam) {
+        ++no_pose_;
+        log_drop(why);
+        continue;
+      }
+      d.frame.T_world_cam = *T_world_cam;
+      const std::string bad = check_depth_frame(d.frame, cam_w, cam_h);
+      if (!bad.empty()) {
+        ++wrong_size_;
+        log_drop(bad);
+        continue;
+      }
+      const Eigen::Vector3d body_w = (*T_world_cam * options_.T_body_cam.inverse()).translation();
+      if (d.frame.t_ns >= next_crop_ns) {
+        maps_.crop_to_window(body_w);
+        next_crop_ns = d.frame.t_ns + seconds_to_ns(options_.crop_period_s);
+      }
+      maps_.insert(d.frame);
+      ++integrated_;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        last_integrated_t_ns_ = d.frame.t_ns;
+        ++frames_integrated_;
+      }
+      publish_obstacles(d.frame, body_w, yaw_of((*T_world_cam * options_.T_body_cam.inverse()).linear()));
+      if (options_.octomap_rate_hz > 0.0 && d.frame.t_ns >= next_octomap_ns) {
+        publish_octomaps(d.frame.t_ns, body_w);
+        next_octomap_ns = d.frame.t_ns + static_cast<std::int64_t>(1e9 / options_.octomap_rate_hz);
+      }
+    }
+  }
+
+  void log_drop(const std::string& why) {
+    std::uint64_t suppressed = 0;
+    if (!drop_log_.allow(&suppressed)) return;
+    auto line = ctx_.log.warn();
+    line << "depth map dropped: " << why;
+    if (suppressed > 0) line << " (" << suppressed << " more drops not logged)";
+  }
+
+  void publish_obstacles(const DepthFrame& f, const Eigen::Vector3d& body_w, double yaw_rad) {
+    msg::ObstacleMap m;
+    m.vehicle_id(ctx_.vehicle_id);
+    m.header().t_ns(f.t_ns);
+    m.header().seq(obstacle_seq_++);
+    m.header().frame_id("world");
+    m.resolution_m(options_.mapper.resolution_m);
+    m.vehicle_pos_w_m({body_w.x(), body_w.y(), body_w.z()});
+    m.vehicle_yaw_rad(yaw_rad);
+    m.half_extent_xy_m(options_.obstacles_half_xy_m);
+    m.half_extent_z_m(options_.obstacles_half_z_m);
+    std::vector<float> xyz;
+    for (int h = 0; h < kHypothesisCount; ++h) {
+      const std::vector<Eigen::Vector3f> c = maps_.occupied_centers(static_cast<Hypothesis>(h), body_w,
+                                                                    options_.obstacles_half_xy_m,
+                                                                    options_.obstacles_half_z_m);
+      m.counts()[static_cast<std::size_t>(h)] = static_cast<std::uint32_t>(c.size());
+      for (const Eigen::Vector3f& p : c) xyz.insert(xyz.end(), {p.x(), p.y(), p.z()});
+    }
+    m.occupied_w_m(std::move(xyz));
+    m.frames_integrated(static_cast<std::uint32_t>(frames_integrated_));
+    m.memory(options_.mapper.memory);
+    obstacles_pub_.publish(m);
+  }
+
+  void publish_octomaps(std::int64_t t_ns, const Eigen::Vector3d& body_w) {
+    for (int h = 0; h < kHypothesisCount; ++h) {
+      msg::OccupancyMap m;
+      m.vehicle_id(ctx_.vehicle_id);
+      m.hypothesis(static_cast<msg::DepthHypothesis>(h));
+      m.header().t_ns(t_ns);
+      m.header().seq(octomap_seq_);
+      m.header().frame_id("world");
+      m.resolution_m(options_.mapper.resolution_m);
+      m.origin_w_m({body_w.x(), body_w.y(), body_w.z()});
+      m.octree_id("OcTree");
+      m.binary(true);
+      m.data(maps_.to_binary(static_cast<Hypothesis>(h)));
+      octomap_pub_.publish(m);
+    }
+    ++octomap_seq_;
+  }
+
+  runtime::ComponentContext& ctx_;
+  MapperNodeOptions options_;
+  MultiHypothesisMap maps_;  // the worker's alone (and stop()'s after the worker ended)
+  mutable std::mutex mutex_;
+  std::condition_variable cv_;
+  std::optional<PendingDepth> pending_;
+  geometry::PoseHistory poses_{4096};  // ~20 s of the 200 Hz state stream
+  bool have_camera_ = false;
+  int camera_width_ = 0, camera_height_ = 0;
+  std::array<double, 9> camera_k_{};
+  std::optional<std::int64_t> last_integrated_t_ns_;
+  std::uint64_t frames_integrated_ = 0;
+  std::uint32_t obstacle_seq_ = 0, octomap_seq_ = 0;
+  std::atomic<std::uint64_t>& integrated_;
+  std::atomic<std::uint64_t>& dropped_busy_;
+  std::atomic<std::uint64_t>& stale_;
+  std::atomic<std::uint64_t>& out_of_order_;
+  std::atomic<std::uint64_t>& no_pose_;
+  std::atomic<std::uint64_t>& wrong_size_;
+  std::atomic<std::uint64_t>& states_refused_;
+  runtime::Publisher<msg::ObstacleMapPubSubType> obstacles_pub_;
+  runtime::Publisher<msg::OccupancyMapPubSubType> octomap_pub_;
+  runtime::Subscriber<sensor_msgs::msg::CameraInfoPubSubType> camera_info_;
+  runtime::Subscriber<msg::VehicleStatePubSubType> states_;
+  runtime::Subscriber<msg::DepthMapPubSubType> depth_;
+  runtime::Subscriber<msg::GroundTruthPubSubType> truth_;
+  runtime::Subscriber<sensor_msgs::msg::ImagePubSubType> true_depth_;
+  runtime::RateLimiter drop_log_{std::chrono::seconds(5)};
+  std::jthread worker_;
+};
+
+}  // namespace
+
+}  // namespace mav::mapper
+
+int main(int argc, char** argv) {
+  auto save_dir = std::make_shared<std::string>();
+  auto mode = std::make_shared<std::string>();
+  mav::runtime::ComponentSpec spec;
+  spec.name = "mapper";
+  spec.summary =
+      "mav_mapper: three OctoMaps (mean, near, far depth hypotheses) from the VO's semi-dense depth; obstacles for "
+      "the planner, binary trees for viewers (seed Sec. IV-C)";
+  spec.add_options = [save_dir, mode](CLI::App& app) {
+    app.add_option("--save", *save_dir, "write mean.bt, near.bt, far.bt (octovis) into DIR when stopping");
+    app.add_option("--mode", *mode, "Fig. 9 comparison mode: reactive = no map memory, oracle = true depth")
+        ->check(CLI::IsMember({"multi", "single", "reactive", "oracle"}));
+  };
+  spec.create = [save_dir, mode](mav::runtime::ComponentContext& ctx) -> std::unique_ptr<mav::runtime::Component> {
+    return std::make_unique<mav::mapper::MapperComponent>(ctx, *save_dir, *mode);
+  };
+  return mav::runtime::run_component(argc, argv, spec);
+}
