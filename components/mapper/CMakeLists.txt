@@ -27,7 +27,4 @@ if(MAV_BUILD_TESTS)
                DEPS mav_mapper_core LABELS unit TIMEOUT 60)
   mav_add_test(mapper_io_test SOURCES tests/io_test.cpp tests/test_frames.cpp
                DEPS mav_mapper_core LABELS unit TIMEOUT 60)
-  # Not a test: runs the benchmark and prints its figures (usage in tests/bench_probe.cpp).
-  add_executable(mapper_bench_probe tests/bench_probe.cpp)
-  target_link_libraries(mapper_bench_probe PRIVATE mav_mapper_sim)
 endif()

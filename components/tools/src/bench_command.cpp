@@ -173,6 +173,7 @@ void register_bench_command(CLI::App& app) {
   ph->final_callback([physics] { throw CLI::RuntimeError(run_physics_bench(*physics)); });
 
   register_flight_software_benchmarks(*bench);
+  register_base_station_benchmarks(*bench);
 }
 
 }  // namespace mav::tools
