@@ -8,7 +8,8 @@
 // Pose: the position and heading come from the vehicle's own state estimate (the frame the
 // controller flies in: receding horizon needs a consistent relative pose, Sec. V-B), the tilt
 // from the VO's keyframe rotation (the state carries no roll/pitch; at the seed's speeds they are
-// a few degrees, and the VO's are gravity-referenced by its level start).
+// a few degrees, and the VO's are gravity-referenced by its level start) — or, for the oracle's
+// true depth, from the ground truth.
 //
 // Threads: DDS callbacks only copy inputs; one worker integrates the newest depth map (a map
 // that arrives while the worker is busy replaces the waiting one, counted: the planner wants
@@ -57,7 +58,9 @@ double yaw_of(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 struct PendingDepth {
   DepthFrame frame;               // T_world_cam filled by the worker
   std::int64_t pose_t_ns = 0;     // the stamp whose pose places it (keyframe or truth frame)
-  Eigen::Matrix3d R_vo_cam = Eigen::Matrix3d::Identity();  // VO input: the tilt's source
+  /// VO input: the keyframe's body attitude in the VO's frame, the source of the tilt (truth
+  /// input: looked up from the ground truth at pose_t_ns instead).
+  Eigen::Matrix3d R_ref_body = Eigen::Matrix3d::Identity();
 };
 
 template <typename Array>
@@ -113,15 +116,15 @@ class MapperComponent final : public runtime::Component {
           have_camera_ = true;
         },
         [](const sensor_msgs::msg::CameraInfo& m) { return runtime::check_camera_info(m); });
+    states_ = runtime::make_subscriber<msg::VehicleStatePubSubType>(
+        p, ctx_.topic(runtime::Stream::kState), "state",
+        [this](const msg::VehicleState& m, const runtime::ReceiveInfo&) { on_state(m); },
+        [this](const msg::VehicleState& m) -> std::optional<std::string> {
+          if (m.vehicle_id() != ctx_.vehicle_id) return "state of vehicle '" + m.vehicle_id() + "'";
+          if (!all_finite(m.pos_w_m()) || !std::isfinite(m.yaw_rad())) return "non-finite position or yaw";
+          return std::nullopt;
+        });
     if (options_.input == "vo") {
-      states_ = runtime::make_subscriber<msg::VehicleStatePubSubType>(
-          p, ctx_.topic(runtime::Stream::kState), "state",
-          [this](const msg::VehicleState& m, const runtime::ReceiveInfo&) { on_state(m); },
-          [this](const msg::VehicleState& m) -> std::optional<std::string> {
-            if (m.vehicle_id() != ctx_.vehicle_id) return "state of vehicle '" + m.vehicle_id() + "'";
-            if (!all_finite(m.pos_w_m()) || !std::isfinite(m.yaw_rad())) return "non-finite position or yaw";
-            return std::nullopt;
-          });
       depth_ = runtime::make_subscriber<msg::DepthMapPubSubType>(
           p, ctx_.topic(runtime::Stream::kDepthMap), "bulk",
           [this](const msg::DepthMap& m, const runtime::ReceiveInfo&) { on_depth_map(m); },
@@ -131,7 +134,7 @@ class MapperComponent final : public runtime::Component {
           p, ctx_.topic(runtime::Stream::kGroundTruth), "truth",
           [this](const msg::GroundTruth& m, const runtime::ReceiveInfo&) {
             std::lock_guard<std::mutex> lock(mutex_);
-            if (poses_.add(m.header().t_ns(), make_pose(m.pos_w_m(), m.quat_w_b())) !=
+            if (truth_poses_.add(m.header().t_ns(), make_pose(m.pos_w_m(), m.quat_w_b())) !=
                 geometry::PoseSampleStatus::kAccepted)
               ++states_refused_;
           },
@@ -216,7 +219,8 @@ class MapperComponent final : public runtime::Component {
     d.frame.inv_depth_var = cv::Mat(d.frame.height, d.frame.width, CV_32FC1,
                                     const_cast<float*>(m.inv_depth_var().data())).clone();
     d.pose_t_ns = m.keyframe_t_ns() > 0 ? m.keyframe_t_ns() : m.header().t_ns();
-    d.R_vo_cam = make_pose(m.keyframe_pos_w_m(), m.keyframe_quat_w_c()).linear();
+    d.R_ref_body = make_pose(m.keyframe_pos_w_m(), m.keyframe_quat_w_c()).linear() *
+                   options_.T_body_cam.linear().transpose();
     offer(std::move(d));
   }
 
@@ -270,11 +274,21 @@ class MapperComponent final : public runtime::Component {
       why = "no vehicle pose at its stamp";
       return std::nullopt;
     }
-    if (options_.input == "truth") return *T_world_body * options_.T_body_cam;
-    // Heading and position from the state; tilt from the VO (see the file comment).
-    const Eigen::Matrix3d R_vo_body = d.R_vo_cam * options_.T_body_cam.linear().transpose();
+    Eigen::Matrix3d R_ref_body = d.R_ref_body;
+    if (options_.input == "truth") {
+      // The oracle's depth is perfect, its pose is still the vehicle's own: the true depth goes
+      // into the frame the controller flies in (a drifting estimate would otherwise shift the
+      // true map against the plan by the drift); only the tilt comes from the truth.
+      const auto T_true = truth_poses_.at(d.pose_t_ns, seconds_to_ns(options_.pose_tolerance_s));
+      if (!T_true) {
+        why = "no ground-truth attitude at its stamp";
+        return std::nullopt;
+      }
+      R_ref_body = T_true->linear();
+    }
+    // Heading and position from the state; tilt from the VO or the truth (see the file comment).
     const Eigen::Matrix3d R_tilt =
-        Eigen::AngleAxisd(-yaw_of(R_vo_body), Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_vo_body;
+        Eigen::AngleAxisd(-yaw_of(R_ref_body), Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_ref_body;
     Eigen::Isometry3d T = *T_world_body;
     T.linear() = Eigen::AngleAxisd(yaw_of(T_world_body->linear()), Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_tilt;
     return T * options_.T_body_cam;
@@ -399,7 +413,8 @@ class MapperComponent final : public runtime::Component {
   mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::optional<PendingDepth> pending_;
-  geometry::PoseHistory poses_{4096};  // ~20 s of the 200 Hz state stream
+  geometry::PoseHistory poses_{4096};        // ~20 s of the 200 Hz state stream
+  geometry::PoseHistory truth_poses_{4096};  // truth input: ~20 s of the 200 Hz ground truth
   bool have_camera_ = false;
   int camera_width_ = 0, camera_height_ = 0;
   std::array<double, 9> camera_k_{};
