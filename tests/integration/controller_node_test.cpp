@@ -48,13 +48,8 @@ TEST(ControllerNode, TracksRefusesBadTrajectoriesAndFailsSafe) {
   std::filesystem::create_directories(dir);
   const std::string src = std::getenv("MAV_SOURCE_DIR") ? std::getenv("MAV_SOURCE_DIR") : ".";
   const int domain = test::test_domain_id();
-  runtime::disable_intraprocess_delivery();
-  runtime::Logger log(runtime::LogLevel::kWarn);
-  runtime::Counters counters;
-  runtime::ParticipantOptions po;
-  po.domain_id = domain;
-  po.name = "controller_node_test";
-  runtime::Participant participant(po, log, counters);
+  test::TestParticipant test_participant("controller_node_test");
+  runtime::Participant& participant = test_participant.participant();
   std::mutex mutex;
   std::size_t commands = 0;
   double last_pitch = 0.0;

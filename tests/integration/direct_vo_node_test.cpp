@@ -32,13 +32,8 @@ TEST(DirectVoNode, TracksARecordedFlightWithMetricScaleAndPublishesDepth) {
                                        << "stamp: recorded\nwait_for_subscribers: 1\nwait_timeout_s: 30\n";
   std::ofstream(dir + "/vo.yaml") << "input: raw\ndepth_rate_hz: 5\nvo:\n  T_body_cam: {xyz_m: [0.08, 0.0, 0.02]}\n";
   const int domain = test::test_domain_id();
-  runtime::disable_intraprocess_delivery();
-  runtime::Logger log(runtime::LogLevel::kWarn);
-  runtime::Counters counters;
-  runtime::ParticipantOptions po;
-  po.domain_id = domain;
-  po.name = "direct_vo_node_test";
-  runtime::Participant participant(po, log, counters);
+  test::TestParticipant test_participant("direct_vo_node_test");
+  runtime::Participant& participant = test_participant.participant();
 
   std::mutex mutex;
   std::vector<msg::VoPose> poses;

@@ -92,13 +92,8 @@ TEST(PlanningNodes, MapPlanAroundATrunkRefuseBadInputStopAtAWall) {
   std::filesystem::create_directories(dir);
   const std::string src = std::getenv("MAV_SOURCE_DIR") ? std::getenv("MAV_SOURCE_DIR") : ".";
   const int domain = test::test_domain_id();
-  runtime::disable_intraprocess_delivery();
-  runtime::Logger log(runtime::LogLevel::kWarn);
-  runtime::Counters counters;
-  runtime::ParticipantOptions po;
-  po.domain_id = domain;
-  po.name = "planning_nodes_test";
-  runtime::Participant participant(po, log, counters);
+  test::TestParticipant test_participant("planning_nodes_test");
+  runtime::Participant& participant = test_participant.participant();
   Observed seen;
   auto heartbeat_sub = runtime::make_subscriber<msg::HeartbeatPubSubType>(
       participant, runtime::topic_name("mav1", runtime::Stream::kHeartbeat), "status",

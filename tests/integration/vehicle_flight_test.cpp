@@ -69,13 +69,8 @@ TEST(VehicleFlight, FliesTheCourseOnItsOwnEstimateThenBrakesAndHoldsWhenTheTraje
       << "      - {name: controller, component: controller, config: " << src
       << "/config/controller/controller.yaml, args: [--use-sim-time]}\n";
 
-  runtime::disable_intraprocess_delivery();
-  runtime::Logger log(runtime::LogLevel::kWarn);
-  runtime::Counters counters;
-  runtime::ParticipantOptions po;
-  po.domain_id = domain;
-  po.name = "vehicle_flight_test";
-  runtime::Participant participant(po, log, counters);
+  test::TestParticipant test_participant("vehicle_flight_test");
+  runtime::Participant& participant = test_participant.participant();
   std::mutex mutex;
   std::vector<TruthSample> truth;
   std::vector<std::pair<std::int64_t, Eigen::Vector3d>> estimated_velocity, estimated_position;

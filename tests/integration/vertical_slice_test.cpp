@@ -38,14 +38,8 @@ TEST_P(VerticalSlice, LaunchPlaysEurocToSubscribers) {
                                       << "  base_station:\n    components:\n"
                                       << "      - {name: monitor, component: monitor, config: " << dir << "/monitor.yaml}\n";
 
-  runtime::disable_intraprocess_delivery();
-  runtime::Logger log(runtime::LogLevel::kWarn);
-  runtime::Counters counters;
-  runtime::ParticipantOptions po;
-  po.domain_id = domain;
-  po.transport = GetParam();
-  po.name = "slice_test";
-  runtime::Participant participant(po, log, counters);
+  test::TestParticipant test_participant("slice_test", GetParam());
+  runtime::Participant& participant = test_participant.participant();
   std::mutex mutex;
   std::vector<std::int64_t> frame_stamps;
   std::size_t imu_count = 0;

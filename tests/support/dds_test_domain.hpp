@@ -8,6 +8,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -28,6 +29,26 @@ inline bool wait_until(const std::function<bool()>& predicate,
   }
   return true;
 }
+
+/// One participant on this test's domain (intra-process delivery off, so the test's own
+/// publishers and subscribers go through the transport as a separate process's would).
+class TestParticipant {
+ public:
+  explicit TestParticipant(const std::string& name, std::optional<runtime::Transport> transport = std::nullopt) {
+    runtime::disable_intraprocess_delivery();
+    runtime::ParticipantOptions o;
+    o.domain_id = test_domain_id();
+    if (transport) o.transport = *transport;
+    o.name = name;
+    participant_ = std::make_unique<runtime::Participant>(o, log, counters);
+  }
+  runtime::Participant& participant() { return *participant_; }
+  runtime::Logger log{runtime::LogLevel::kWarn};
+  runtime::Counters counters;
+
+ private:
+  std::unique_ptr<runtime::Participant> participant_;
+};
 
 /// Two participants (a "sender" and a "receiver") on this test's domain and a given transport.
 class DdsPair {
