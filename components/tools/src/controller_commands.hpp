@@ -11,5 +11,8 @@ void register_mission_command(CLI::App& app);
 void add_eval_wind_command(CLI::App& eval);
 /// `mav fly course`: the fixed course as a live trajectory (DDS), in place of the planner.
 void register_fly_command(CLI::App& app);
+/// `mav fly --mission FILE ...` on the `fly` command itself: the whole system flies a mission
+/// (mission_flight.cpp).
+void add_fly_mission_options(CLI::App& fly);
 
 }  // namespace mav::tools

@@ -93,8 +93,10 @@ int run_fly_course(const FlyCourseFlags& flags) {
 }  // namespace
 
 void register_fly_command(CLI::App& app) {
-  CLI::App* fly = app.add_subcommand("fly", "drive a live system (DDS) in place of the planner");
-  fly->require_subcommand(1);
+  CLI::App* fly = app.add_subcommand(
+      "fly", "fly the whole system on a mission (--mission FILE), or drive a live system in place of the planner (course)");
+  fly->require_subcommand(0, 1);
+  add_fly_mission_options(*fly);
   auto flags = std::make_shared<FlyCourseFlags>();
   CLI::App* course = fly->add_subcommand("course", "publish the fixed course of 5 m segments as the trajectory");
   add_dds_flags(*course, flags->dds);

@@ -1,19 +1,25 @@
 // `mav mission`: the controller's simulated flights, in-process and DDS-free (the truth stands in
 // for the state estimate): `excite` flies the calm-air identification flight whose log `mav sysid`
 // learns the model from; `course` flies the fixed course of 5 m segments with pure pursuit + LQR
-// in a chosen wind, with and without the wind correction (seed Sec. V-C).
+// in a chosen wind, with and without the wind correction (seed Sec. V-C); `receding` flies a long
+// guide path receding-horizon (a fresh 5 m trajectory from the vehicle every 0.1 s, as the planner
+// sends them) in the simulator's wind of config/sim/sim.yaml and reports the speed it holds.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "config_path.hpp"
 #include "controller_commands.hpp"
 #include "mav_controller/flight_log.hpp"
+#include "mav_controller_eval/receding_horizon.hpp"
 #include "mav_controller_eval/sim_loop.hpp"
 #include "mav_evaluation/charts.hpp"
+#include "mav_sim/wind.hpp"
 
 namespace mav::tools {
 
@@ -36,6 +42,20 @@ struct CourseFlags {
   bool compare = false;
   std::string log;
   std::string out;
+  bool json = false;
+};
+
+struct RecedingFlags {
+  std::string model = "config/controller/model.yaml";
+  std::string controller_config = "config/controller/controller.yaml";
+  std::string sim_config = "config/sim/sim.yaml";
+  std::uint64_t seed = 3;
+  bool seed_given = false;
+  double duration_s = 180.0;
+  double speed_mps = 1.5;
+  bool calm = false;
+  bool no_correction = false;
+  std::string csv;
   bool json = false;
 };
 
@@ -82,15 +102,20 @@ void add_path(evaluation::LinePlot& plot, const std::string& name, const control
   plot.series.push_back(std::move(s));
 }
 
-int run_course(const CourseFlags& flags) {
-  const controller::LinearModel model = controller::LinearModel::load_yaml(resolve_config_path(flags.model));
-  const std::string controller_path = resolve_config_path(flags.controller_config);
-  // The controller node's file: its `controller:` section holds the ControllerOptions.
+/// The controller node's file: its `controller:` section holds the ControllerOptions.
+controller::ControllerOptions load_controller_options(const std::string& path_flag) {
+  const std::string controller_path = resolve_config_path(path_flag);
   controller::ControllerOptions options;
   if (std::filesystem::exists(controller_path)) {
     const config::Node node = config::Node::load_file(controller_path);
     if (node.has("controller")) options = controller::ControllerOptions::from_config(node.child("controller"));
   }
+  return options;
+}
+
+int run_course(const CourseFlags& flags) {
+  const controller::LinearModel model = controller::LinearModel::load_yaml(resolve_config_path(flags.model));
+  const controller::ControllerOptions options = load_controller_options(flags.controller_config);
   const controller::Trajectory course = controller::eval::make_course();
   controller::eval::CourseOptions co;
   co.control_rate_hz = 1.0 / model.dt_s;
@@ -152,6 +177,97 @@ int run_course(const CourseFlags& flags) {
   return 0;
 }
 
+void write_receding_csv(const std::string& path, const controller::eval::RecedingHorizonResult& r) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error("mav mission receding: cannot write '" + path + "'");
+  f << "t_s,x_m,y_m,vx_mps,vy_mps,yaw_rad,speed_mps,ref_speed_mps,vx_ref_mps,vy_ref_mps,roll_w_rad,pitch_w_rad,"
+       "yaw_rate_radps,ss_roll_w_rad,ss_pitch_w_rad,ss_yaw_rate_radps,bias_x_m,bias_y_m,bias_vx_mps,bias_vy_mps,"
+       "var_vx,var_vy,applied,saturated,mode,cross_track_m,wind_x_mps,wind_y_mps\n";
+  f << std::setprecision(7);
+  for (const auto& s : r.steps) {
+    f << 1e-9 * static_cast<double>(s.t_ns);
+    for (int i = 0; i < controller::kStateDim; ++i) f << ',' << s.x(i);
+    f << ',' << s.speed_mps << ',' << s.ref_speed_mps << ',' << s.x_ref(controller::kVx) << ','
+      << s.x_ref(controller::kVy);
+    for (int i = 0; i < controller::kInputDim; ++i) f << ',' << s.u(i);
+    for (int i = 0; i < controller::kInputDim; ++i) f << ',' << s.u_steady(i);
+    for (int i = 0; i < 4; ++i) f << ',' << s.wind.bias(i);
+    f << ',' << s.wind.error_variance(controller::kVx) << ',' << s.wind.error_variance(controller::kVy) << ','
+      << (s.wind.applied ? 1 : 0) << ',' << (s.saturated ? 1 : 0) << ',' << controller::to_string(s.mode) << ','
+      << s.cross_track_m << ',' << s.wind_true_world_mps.x() << ',' << s.wind_true_world_mps.y() << '\n';
+  }
+}
+
+int run_receding(const RecedingFlags& flags) {
+  const controller::LinearModel model = controller::LinearModel::load_yaml(resolve_config_path(flags.model));
+  controller::ControllerOptions options = load_controller_options(flags.controller_config);
+  if (flags.no_correction) options.wind_correction = false;
+  controller::eval::RecedingHorizonOptions ro;
+  ro.control_rate_hz = 1.0 / model.dt_s;
+  ro.duration_s = flags.duration_s;
+  ro.speed_mps = flags.speed_mps;
+  if (!flags.calm) {
+    // The simulator's own wind (its `simulation: wind:` section), else the same built in.
+    const std::string sim_path = resolve_config_path(flags.sim_config);
+    ro.wind = controller::eval::deploy_wind();
+    if (std::filesystem::exists(sim_path)) {
+      const config::Node node = config::Node::load_file(sim_path);
+      if (node.has("simulation") && node.child("simulation").has("wind"))
+        ro.wind = sim::WindOptions::from_config(node.child("simulation").child("wind"));
+    }
+    if (flags.seed_given) ro.wind.seed = flags.seed;
+  }
+  const controller::Trajectory guide = controller::eval::make_guide_path(std::max(60.0, 1.5 * flags.speed_mps * flags.duration_s));
+  const auto r = controller::eval::fly_receding_horizon(model, options, guide, ro);
+  if (!flags.csv.empty()) write_receding_csv(flags.csv, r);
+  // Speed per 10 s window, the figure that shows a runaway.
+  nlohmann::ordered_json windows = nlohmann::ordered_json::array();
+  const std::int64_t t0 = r.steps.empty() ? 0 : r.steps.front().t_ns;
+  for (std::size_t i = 0; i < r.steps.size();) {
+    const double w0 = std::floor(1e-9 * static_cast<double>(r.steps[i].t_ns - t0) / 10.0) * 10.0;
+    double sum = 0.0, vmax = 0.0, bias = 0.0;
+    long n = 0, applied = 0;
+    for (; i < r.steps.size() && 1e-9 * static_cast<double>(r.steps[i].t_ns - t0) < w0 + 10.0; ++i, ++n) {
+      sum += r.steps[i].speed_mps;
+      vmax = std::max(vmax, r.steps[i].speed_mps);
+      bias = std::max(bias, std::abs(r.steps[i].wind.bias(controller::kVx)));
+      applied += r.steps[i].wind.applied ? 1 : 0;
+    }
+    windows.push_back({{"t0_s", w0},
+                       {"mean_speed_mps", sum / static_cast<double>(std::max(1L, n))},
+                       {"max_speed_mps", vmax},
+                       {"max_abs_bias_vx", bias},
+                       {"fraction_applied", static_cast<double>(applied) / static_cast<double>(std::max(1L, n))}});
+  }
+  nlohmann::ordered_json out = {{"model", flags.model},
+                                {"wind", flags.calm ? "calm" : "sim"},
+                                {"wind_seed", ro.wind.seed},
+                                {"wind_correction", options.wind_correction},
+                                {"duration_s", 1e-9 * static_cast<double>(r.steps.empty() ? 0 : r.steps.back().t_ns - t0)},
+                                {"distance_m", r.distance_m},
+                                {"mean_speed_mps", r.mean_speed_mps},
+                                {"max_speed_mps", r.max_speed_mps},
+                                {"rms_speed_error_mps", r.rms_speed_error_mps},
+                                {"fraction_applied", r.fraction_applied},
+                                {"fraction_saturated", r.fraction_saturated},
+                                {"rejected_trajectories", r.rejected_trajectories},
+                                {"windows_10s", windows}};
+  if (flags.json) {
+    std::cout << out.dump(2) << std::endl;
+    return 0;
+  }
+  std::printf("receding-horizon flight, %.0f m in %.1f s at %.2f m/s reference (%s, wind correction %s):\n"
+              "  speed mean %.2f m/s, max %.2f m/s, RMS error %.2f m/s; bias applied %.0f %%, saturated %.0f %%\n",
+              r.distance_m, out["duration_s"].get<double>(), flags.speed_mps, flags.calm ? "calm" : "simulator wind",
+              options.wind_correction ? "on" : "off", r.mean_speed_mps, r.max_speed_mps, r.rms_speed_error_mps,
+              100.0 * r.fraction_applied, 100.0 * r.fraction_saturated);
+  for (const auto& w : windows)
+    std::printf("  t %5.0f s: speed mean %.2f max %.2f m/s, max |bias vx| %.3f, applied %.0f %%\n",
+                w["t0_s"].get<double>(), w["mean_speed_mps"].get<double>(), w["max_speed_mps"].get<double>(),
+                w["max_abs_bias_vx"].get<double>(), 100.0 * w["fraction_applied"].get<double>());
+  return 0;
+}
+
 }  // namespace
 
 void register_mission_command(CLI::App& app) {
@@ -190,6 +306,25 @@ void register_mission_command(CLI::App& app) {
   course->add_flag("--json", co->json, "machine-readable summary");
   course->callback([co] {
     const int rc = run_course(*co);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+
+  auto rh = std::make_shared<RecedingFlags>();
+  CLI::App* receding = mission->add_subcommand(
+      "receding", "fly a long guide path receding-horizon (fresh 5 m trajectory every 0.1 s) in the simulator's wind");
+  receding->add_option("--model", rh->model, "learned model YAML")->capture_default_str();
+  receding->add_option("--controller", rh->controller_config, "controller options YAML")->capture_default_str();
+  receding->add_option("--sim-config", rh->sim_config, "simulator YAML whose simulation.wind is flown")->capture_default_str();
+  receding->add_option("--seed", rh->seed, "wind seed (default: the simulator file's)");
+  receding->add_option("--duration-s", rh->duration_s, "flight length, s")->check(CLI::Range(5.0, 3600.0))->capture_default_str();
+  receding->add_option("--speed-mps", rh->speed_mps, "the trajectories' point speed, m/s")->check(CLI::Range(0.1, 3.0))->capture_default_str();
+  receding->add_flag("--calm", rh->calm, "no wind at all");
+  receding->add_flag("--no-wind-correction", rh->no_correction, "estimate the wind bias but do not feed it forward");
+  receding->add_option("--csv", rh->csv, "write the per-step series (state, reference, command, bias) as CSV");
+  receding->add_flag("--json", rh->json, "machine-readable summary");
+  receding->callback([rh, receding] {
+    rh->seed_given = receding->count("--seed") > 0;
+    const int rc = run_receding(*rh);
     if (rc != 0) throw CLI::RuntimeError(rc);
   });
 }

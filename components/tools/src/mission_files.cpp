@@ -1,0 +1,94 @@
+#include "mission_files.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
+
+namespace mav::tools {
+
+namespace {
+
+YAML::Node load(const std::string& path) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
+
+std::string save(const YAML::Node& node, const std::string& path, const std::string& comment) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << "# " << comment << "\n" << node << "\n";
+    if (!out) throw std::runtime_error(path + ": cannot be written");
+  }
+  std::filesystem::rename(tmp, path);  // never a half-written file
+  return path;
+}
+
+YAML::Node xy(const Eigen::Vector2d& v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  n.push_back(v.x());
+  n.push_back(v.y());
+  n.SetStyle(YAML::EmitterStyle::Flow);
+  return n;
+}
+
+}  // namespace
+
+FlightFiles write_flight_files(const MissionSpec& m, const std::string& src, const std::string& out_dir, int domain_id) {
+  std::filesystem::create_directories(out_dir);
+  const std::string why = "written by mav fly --mission " + m.file;
+  FlightFiles f;
+
+  YAML::Node world = load(m.world_file);
+  if (m.seed) world["seed"] = *m.seed;
+  f.world = save(world, out_dir + "/world.yaml", why + " (the world of " + m.world_file + ")");
+
+  YAML::Node sim = load(src + "/config/sim/sim.yaml");
+  sim["world"] = f.world;
+  YAML::Node wind = sim["simulation"]["wind"];
+  if (m.seed) wind["seed"] = *m.seed;
+  if (!m.wind) {
+    YAML::Node zero(YAML::NodeType::Sequence);
+    for (int i = 0; i < 3; ++i) zero.push_back(0.0);
+    zero.SetStyle(YAML::EmitterStyle::Flow);
+    wind["mean_world_mps"] = zero;
+    wind["gusts"]["enabled"] = false;
+  }
+  f.sim = save(sim, out_dir + "/sim.yaml", why);
+
+  YAML::Node sensors = load(src + "/config/sensors/sim.yaml");
+  sensors["world"] = f.world;
+  f.sensors = save(sensors, out_dir + "/sensors.yaml", why);
+
+  YAML::Node planner = load(src + "/config/planner/planner.yaml");
+  planner["goal_w_m"] = xy(m.goal_w_m);
+  planner["planner"]["speed_mps"] = m.speed_mps;
+  const std::string library = planner["library"].as<std::string>();
+  if (std::filesystem::path(library).is_relative()) planner["library"] = src + "/" + library;
+  f.planner = save(planner, out_dir + "/planner.yaml", why);
+
+  YAML::Node deploy = load(src + "/deploy/all_in_one.yaml");
+  deploy["domain"] = domain_id;
+  for (auto host : deploy["hosts"]) {
+    for (auto c : host.second["components"]) {
+      const std::string name = c["component"].as<std::string>();
+      if (name == "sim") c["config"] = f.sim;
+      if (name == "sensors") c["config"] = f.sensors;
+      if (name == "planner") c["config"] = f.planner;
+      if (name == "mapper" || name == "planner") {
+        YAML::Node args = c["args"];
+        args.push_back("--mode");
+        args.push_back(m.mode);
+      }
+    }
+  }
+  f.deploy = save(deploy, out_dir + "/deploy.yaml", why + ": every host on this machine, mode " + m.mode);
+  return f;
+}
+
+}  // namespace mav::tools

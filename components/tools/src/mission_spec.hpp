@@ -1,0 +1,33 @@
+#pragma once
+// A mission file (config/missions/*.yaml): where and how the whole system flies for `mav fly
+// --mission` (seed Sec. VI-C). The harness turns it into the configs and the deploy file of one
+// flight (mission_files.cpp) and watches the flight (mission_flight.cpp).
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "mav_config/config.hpp"
+
+namespace mav::tools {
+
+struct MissionSpec {
+  std::string file;                       ///< where it came from (for messages)
+  std::string world_file;                 ///< required: a world YAML (config/world/forest_*.yaml)
+  std::optional<int> seed;                ///< replaces the world's and the wind's seeds
+  double speed_mps = 1.5;                 ///< commanded speed (seed Sec. VI: 1.5 m/s)
+  Eigen::Vector2d goal_w_m{420.0, 0.0};   ///< beyond the forest, so the vehicle must cross it
+  double distance_m = 100.0;              ///< the flight ends after this autonomous distance
+  double time_limit_s = 0.0;              ///< 0: 3 x distance / speed + 30 s
+  std::string mode = "multi";             ///< multi | single | reactive | oracle (Fig. 9)
+  bool wind = true;                       ///< false: calm air (the sim config's wind removed)
+
+  double effective_time_limit_s() const {
+    return time_limit_s > 0.0 ? time_limit_s : 3.0 * distance_m / speed_mps + 30.0;
+  }
+  /// Keys world (required), seed, speed_mps, goal_w_m, distance_m, time_limit_s, mode, wind;
+  /// unknown keys refused; relative world paths from source_dir.
+  static MissionSpec load(const std::string& path, const std::string& source_dir);
+};
+
+}  // namespace mav::tools
