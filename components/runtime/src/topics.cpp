@@ -18,6 +18,7 @@ const std::vector<StreamInfo>& stream_table() {
       {Stream::kOdometry, "odom", "nav_msgs::msg::dds_::Odometry_", "state", true},
       {Stream::kGroundTruth, "sim/ground_truth", "mav::msg::dds_::GroundTruth_", "truth", true},
       {Stream::kCollision, "sim/collisions", "mav::msg::dds_::CollisionEvent_", "event", true},
+      {Stream::kIntervention, "sim/interventions", "mav::msg::dds_::InterventionEvent_", "event", true},
       {Stream::kStepAck, "sim/step_done", "mav::msg::dds_::StepAck_", "state", true},
       {Stream::kTrueDepth, "sim/depth", "sensor_msgs::msg::dds_::Image_", "bulk", true},
       {Stream::kVoPose, "vo/pose", "mav::msg::dds_::VoPose_", "state", true},

@@ -46,6 +46,7 @@ class SimComponent final : public runtime::Component {
         sim_(options_.simulation, world::generate_forest(options_.world)) {
     for (const auto& name : options_.lockstep_components) acked_ns_[name] = -1;
     contacts_ = &ctx.counters.get("contacts");
+    interventions_ = &ctx.counters.get("interventions");
     steps_ = &ctx.counters.get("truth_steps");
     ctx_.log.info() << "world: " << sim_.forest().trees().size() << " trees (" << options_.world.preset << ", seed "
                     << options_.world.seed << "), mode " << options_.mode
@@ -59,6 +60,8 @@ class SimComponent final : public runtime::Component {
         ctx_.participant, ctx_.topic(runtime::Stream::kClock), "state");
     collision_pub_ = runtime::make_publisher<msg::CollisionEventPubSubType>(
         ctx_.participant, ctx_.topic(runtime::Stream::kCollision), "event");
+    intervention_pub_ = runtime::make_publisher<msg::InterventionEventPubSubType>(
+        ctx_.participant, ctx_.topic(runtime::Stream::kIntervention), "event");
     commands_ = runtime::make_subscriber<msg::AttitudeCommandPubSubType>(
         ctx_.participant, ctx_.topic(runtime::Stream::kAttitudeCommand), "command",
         [this](const msg::AttitudeCommand& c, const runtime::ReceiveInfo&) {
@@ -123,12 +126,38 @@ class SimComponent final : public runtime::Component {
     copy3(gt.accel_w_mps2(), t.accel_world_mps2);
     copy3(gt.wind_w_mps(), t.wind_world_mps);
     gt.in_contact(t.in_contact);
+    gt.pilot_in_control(t.pilot_in_control);
     truth_pub_.publish(gt);
     rosgraph_msgs::msg::Clock clock;
     clock.clock().sec(static_cast<std::int32_t>(t.t_ns / 1'000'000'000LL));
     clock.clock().nanosec(static_cast<std::uint32_t>(t.t_ns % 1'000'000'000LL));
     clock_pub_.publish(clock);
     steps_->fetch_add(1, std::memory_order_relaxed);
+  }
+
+  void publish_interventions(const std::vector<InterventionEvent>& events, double total_autonomous_m) {
+    for (const auto& e : events) {
+      msg::InterventionEvent m;
+      m.vehicle_id(ctx_.vehicle_id);
+      m.header().t_ns(e.t_ns);
+      m.header().seq(intervention_seq_++);
+      m.header().frame_id("world");
+      copy3(m.pos_w_m(), e.pos_w_m);
+      m.speed_mps(e.speed_mps);
+      m.reason(e.reason == InterventionReason::kContact         ? msg::INTERVENTION_CONTACT
+               : e.reason == InterventionReason::kClearance     ? msg::INTERVENTION_CLEARANCE
+                                                                : msg::INTERVENTION_TIME_TO_CONTACT);
+      m.obstacle_id(e.obstacle_id);
+      m.autonomous_distance_m(e.autonomous_distance_m);
+      m.total_autonomous_distance_m(total_autonomous_m);
+      m.count(static_cast<std::uint32_t>(interventions_->fetch_add(1) + 1));
+      intervention_pub_.publish(m);
+      ctx_.log.warn() << "safety pilot takes over (" << to_string(e.reason) << ", "
+                      << (e.obstacle_id == world::kGroundId ? std::string("the ground")
+                                                            : "tree " + std::to_string(e.obstacle_id))
+                      << ") at t = " << 1e-9 * e.t_ns << " s, (" << e.pos_w_m.x() << ", " << e.pos_w_m.y()
+                      << ") m, " << e.speed_mps << " m/s, after " << e.autonomous_distance_m << " m autonomous";
+    }
   }
 
   void publish_contacts(const std::vector<ContactEvent>& events) {
@@ -198,10 +227,14 @@ class SimComponent final : public runtime::Component {
       if (lockstep && !wait_for_acks(truth.t_ns, truth, stop)) break;
       if (options_.duration_s > 0 && 1e-9 * truth.t_ns >= options_.duration_s) break;
       std::vector<ContactEvent> contacts;
+      std::vector<InterventionEvent> interventions;
+      double autonomous_m = 0.0;
       {
         std::lock_guard<std::mutex> lock(sim_mutex_);
         truth = sim_.advance();
         contacts = sim_.take_contacts();
+        interventions = sim_.take_interventions();
+        autonomous_m = sim_.safety_pilot().autonomous_distance_m();
       }
       if (!lockstep) {
         const auto due = wall_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -210,6 +243,7 @@ class SimComponent final : public runtime::Component {
       }
       publish(truth);
       publish_contacts(contacts);
+      publish_interventions(interventions, autonomous_m);
       const auto now = std::chrono::steady_clock::now();
       if (now - last_progress > std::chrono::seconds(5)) {
         last_progress = now;
@@ -239,6 +273,9 @@ class SimComponent final : public runtime::Component {
   runtime::Publisher<msg::GroundTruthPubSubType> truth_pub_;
   runtime::Publisher<rosgraph_msgs::msg::ClockPubSubType> clock_pub_;
   runtime::Publisher<msg::CollisionEventPubSubType> collision_pub_;
+  runtime::Publisher<msg::InterventionEventPubSubType> intervention_pub_;
+  std::uint32_t intervention_seq_ = 0;
+  std::atomic<std::uint64_t>* interventions_ = nullptr;
   runtime::Subscriber<msg::AttitudeCommandPubSubType> commands_;
   runtime::Subscriber<msg::StepAckPubSubType> acks_;
   std::atomic<std::uint64_t>* contacts_ = nullptr;

@@ -36,7 +36,7 @@ SimulationOptions SimulationOptions::from_config(const config::Node& node) {
   SimulationOptions o;
   if (node.is_null()) return o;
   node.reject_unknown_keys({"physics_rate_hz", "truth_rate_hz", "vehicle_radius_m", "start_height_agl_m",
-                            "start_yaw_rad", "quadrotor", "wind", "guard"});
+                            "start_yaw_rad", "quadrotor", "wind", "guard", "safety_pilot"});
   o.physics_rate_hz = node.get_double("physics_rate_hz", o.physics_rate_hz, {200.0, 20000.0});
   o.truth_rate_hz = node.get_double("truth_rate_hz", o.truth_rate_hz, {50.0, 20000.0});
   o.vehicle_radius_m = node.get_double("vehicle_radius_m", o.vehicle_radius_m, {0.05, 2.0});
@@ -45,6 +45,7 @@ SimulationOptions SimulationOptions::from_config(const config::Node& node) {
   if (node.has("quadrotor")) o.quadrotor = QuadrotorParams::from_config(node.child("quadrotor"));
   if (node.has("wind")) o.wind = WindOptions::from_config(node.child("wind"));
   if (node.has("guard")) o.guard = GuardOptions::from_config(node.child("guard"));
+  if (node.has("safety_pilot")) o.safety_pilot = SafetyPilotOptions::from_config(node.child("safety_pilot"));
   const double ratio = o.physics_rate_hz / o.truth_rate_hz;
   if (ratio < 1.0 || std::fabs(ratio - std::round(ratio)) > 1e-9) {
     node.fail("truth_rate_hz", "a divisor of physics_rate_hz (" + std::to_string(o.physics_rate_hz) + ")",
@@ -57,13 +58,18 @@ SimulationOptions SimulationOptions::from_config(const config::Node& node) {
 }
 
 Simulation::Simulation(const SimulationOptions& options, world::Forest forest)
-    : options_(options), forest_(std::move(forest)), wind_(options.wind), guard_(options.guard) {
+    : options_(options),
+      forest_(std::move(forest)),
+      wind_(options.wind),
+      guard_(options.guard),
+      pilot_(options.safety_pilot, options.vehicle_radius_m) {
   options_.validate();
   const auto& fo = forest_.options();
   const Eigen::Vector3d start(fo.start_x_m, fo.start_y_m,
                               forest_.ground_height_m(fo.start_x_m, fo.start_y_m) + options_.start_height_agl_m);
   quadrotor_ = Quadrotor(options_.quadrotor, Quadrotor::hover_state(options_.quadrotor, start, options_.start_yaw_rad));
   wind_now_ = wind_.wind_world_mps(0.0);
+  pilot_.update(truth(), forest_);  // the pilot's first look: where the autonomous distance starts
 }
 
 std::optional<RejectReason> Simulation::submit_command(const AttitudeSetpoint& command) {
@@ -72,7 +78,8 @@ std::optional<RejectReason> Simulation::submit_command(const AttitudeSetpoint& c
 
 void Simulation::physics_step() {
   const std::int64_t dt_ns = options_.physics_step_ns();
-  const AttitudeSetpoint setpoint = guard_.active(seconds(t_ns_));
+  // The guard still takes the flight software's commands while the pilot flies; they are not flown.
+  const AttitudeSetpoint setpoint = pilot_.in_control() ? pilot_.setpoint() : guard_.active(seconds(t_ns_));
   quadrotor_.step(setpoint, wind_now_, 1e-9 * static_cast<double>(dt_ns));
   t_ns_ += dt_ns;
   wind_now_ = wind_.wind_world_mps(seconds(t_ns_));
@@ -106,6 +113,11 @@ void Simulation::resolve_contact() {
 
 TruthSample Simulation::advance() {
   for (int i = 0; i < options_.physics_steps_per_truth(); ++i) physics_step();
+  // The pilot decides once per truth period, on the truth this period ends with, and its
+  // set-point is held over the next period (like a radio link's frame). Per physics step would
+  // cost 5x the forest queries for nothing: 5 ms of reaction time is negligible against the
+  // 0.5 s time-to-contact trigger and the back-off loop's ~1.4 rad/s bandwidth.
+  pilot_.update(truth(), forest_);
   return truth();
 }
 
@@ -120,7 +132,15 @@ TruthSample Simulation::truth() const {
   t.accel_world_mps2 = quadrotor_.accel_world_mps2();
   t.wind_world_mps = wind_now_;
   t.in_contact = in_contact_;
+  t.pilot_in_control = pilot_.in_control();
   return t;
+}
+
+std::vector<InterventionEvent> Simulation::take_interventions() {
+  const auto& all = pilot_.events();
+  std::vector<InterventionEvent> out(all.begin() + static_cast<std::ptrdiff_t>(interventions_taken_), all.end());
+  interventions_taken_ = all.size();
+  return out;
 }
 
 std::vector<ContactEvent> Simulation::take_contacts() {

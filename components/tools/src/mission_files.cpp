@@ -59,6 +59,8 @@ FlightFiles write_flight_files(const MissionSpec& m, const std::string& src, con
     wind["mean_world_mps"] = zero;
     wind["gusts"]["enabled"] = false;
   }
+  // The safety pilot (part of the simulator, never of the flight software) counts interventions.
+  sim["simulation"]["safety_pilot"]["enabled"] = true;
   f.sim = save(sim, out_dir + "/sim.yaml", why);
 
   YAML::Node sensors = load(src + "/config/sensors/sim.yaml");

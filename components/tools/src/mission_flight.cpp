@@ -63,8 +63,17 @@ struct FlightWatch {
   std::int64_t t_ns = -1, start_t_ns = -1;
   Eigen::Vector2d last_xy = Eigen::Vector2d::Zero();
   bool have_pos = false;
-  double distance_m = 0.0;
+  double distance_m = 0.0;             // horizontal, all of it
+  double autonomous_m = 0.0;           // while the flight software was in control
   std::vector<Eigen::Vector2d> path;  // every 0.25 m
+  struct Intervention {
+    std::int64_t t_ns;
+    Eigen::Vector2d xy;
+    double speed_mps;
+    std::string reason;
+    double autonomous_since_previous_m;
+  };
+  std::vector<Intervention> interventions;
   struct Contact {
     std::int64_t t_ns;
     Eigen::Vector2d xy;
@@ -126,7 +135,11 @@ int run_mission_flight(const MissionFlightFlags& flags) {
         const Eigen::Vector2d xy(g.pos_w_m()[0], g.pos_w_m()[1]);
         if (watch.start_t_ns < 0) watch.start_t_ns = g.header().t_ns();
         watch.t_ns = g.header().t_ns();
-        if (watch.have_pos) watch.distance_m += (xy - watch.last_xy).norm();
+        if (watch.have_pos) {
+          const double step = (xy - watch.last_xy).norm();
+          watch.distance_m += step;
+          if (!g.pilot_in_control()) watch.autonomous_m += step;
+        }
         if (watch.path.empty() || (xy - watch.path.back()).norm() >= 0.25) watch.path.push_back(xy);
         watch.last_xy = xy;
         watch.have_pos = true;
@@ -137,6 +150,16 @@ int run_mission_flight(const MissionFlightFlags& flags) {
         std::lock_guard<std::mutex> lock(watch.mutex);
         watch.contacts.push_back({c.header().t_ns(), Eigen::Vector2d(c.pos_w_m()[0], c.pos_w_m()[1]), c.speed_mps(),
                                   watch.distance_m});
+      });
+  auto intervention_sub = runtime::make_subscriber<msg::InterventionEventPubSubType>(
+      *tool.participant, runtime::topic_name(vehicle, runtime::Stream::kIntervention), "event",
+      [&](const msg::InterventionEvent& e, const runtime::ReceiveInfo&) {
+        std::lock_guard<std::mutex> lock(watch.mutex);
+        const char* reason = e.reason() == msg::INTERVENTION_CONTACT     ? "contact"
+                             : e.reason() == msg::INTERVENTION_CLEARANCE ? "clearance"
+                                                                         : "time_to_contact";
+        watch.interventions.push_back({e.header().t_ns(), Eigen::Vector2d(e.pos_w_m()[0], e.pos_w_m()[1]),
+                                       e.speed_mps(), reason, e.autonomous_distance_m()});
       });
   auto health_sub = runtime::make_subscriber<msg::HeartbeatPubSubType>(
       *tool.participant, runtime::topic_name(vehicle, runtime::Stream::kHeartbeat), "status",
@@ -171,20 +194,21 @@ int run_mission_flight(const MissionFlightFlags& flags) {
       break;
     }
     double flown = 0.0, sim_s = 0.0;
-    std::size_t contacts = 0;
+    std::size_t contacts = 0, interventions = 0;
     {
       std::lock_guard<std::mutex> lock(watch.mutex);
-      flown = watch.distance_m;
+      flown = watch.autonomous_m;
+      interventions = watch.interventions.size();
       sim_s = watch.start_t_ns < 0 ? 0.0 : 1e-9 * static_cast<double>(watch.t_ns - watch.start_t_ns);
       contacts = watch.contacts.size();
     }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     if (wall_s - last_print_s >= 5.0) {
       last_print_s = wall_s;
-      std::fprintf(stderr, "  t %6.1f s (sim %6.1f s): %7.1f of %.0f m flown, %zu contacts\n", wall_s, sim_s, flown,
-                   m.distance_m, contacts);
+      std::fprintf(stderr, "  t %6.1f s (sim %6.1f s): %7.1f of %.0f m flown autonomously, %zu interventions, %zu contacts\n",
+                   wall_s, sim_s, flown, m.distance_m, interventions, contacts);
     }
-    if (flown >= m.distance_m) {
+    if (flown >= m.distance_m) {  // autonomous distance
       end_reason = "distance reached";
       break;
     }
@@ -206,12 +230,20 @@ int run_mission_flight(const MissionFlightFlags& flags) {
   std::lock_guard<std::mutex> lock(watch.mutex);
   const double sim_s = watch.start_t_ns < 0 ? 0.0 : 1e-9 * static_cast<double>(watch.t_ns - watch.start_t_ns);
   const double per_contact = watch.contacts.empty() ? watch.distance_m : watch.distance_m / watch.contacts.size();
+  // The paper's figure: autonomous distance per intervention (with none, the whole distance is a
+  // lower bound of it).
+  const double per_intervention =
+      watch.interventions.empty() ? watch.autonomous_m : watch.autonomous_m / watch.interventions.size();
   nlohmann::ordered_json j{{"mission", m.file},
                            {"mode", m.mode},
                            {"seed", m.seed ? nlohmann::json(*m.seed) : nlohmann::json(nullptr)},
                            {"speed_mps", m.speed_mps},
                            {"end", end_reason},
                            {"distance_m", watch.distance_m},
+                           {"autonomous_distance_m", watch.autonomous_m},
+                           {"interventions", watch.interventions.size()},
+                           {"distance_per_intervention_m", per_intervention},
+                           {"distance_per_intervention_is_lower_bound", watch.interventions.empty()},
                            {"sim_time_s", sim_s},
                            {"mean_speed_mps", sim_s > 0 ? watch.distance_m / sim_s : 0.0},
                            {"contacts", watch.contacts.size()},
@@ -228,6 +260,17 @@ int run_mission_flight(const MissionFlightFlags& flags) {
     marks.push_back({c.xy, cv::Scalar(0, 0, 255), 6, ""});
   }
   j["contact_events"] = contacts;
+  nlohmann::ordered_json iv = nlohmann::json::array();
+  for (const auto& e : watch.interventions) {
+    iv.push_back({{"t_s", 1e-9 * static_cast<double>(e.t_ns)},
+                  {"x_m", e.xy.x()},
+                  {"y_m", e.xy.y()},
+                  {"speed_mps", e.speed_mps},
+                  {"reason", e.reason},
+                  {"autonomous_since_previous_m", e.autonomous_since_previous_m}});
+    marks.push_back({e.xy, cv::Scalar(0, 160, 255), 5, ""});
+  }
+  j["intervention_events"] = iv;
   nlohmann::ordered_json comps = nlohmann::json::object();
   for (const auto& [name, h] : watch.health)
     comps[name] = {{"state", h.state}, {"cpu_percent", h.cpu_percent}, {"peak_rss_mb", h.peak_rss_bytes / 1e6}};
@@ -245,7 +288,9 @@ int run_mission_flight(const MissionFlightFlags& flags) {
   } else {
     std::printf("\nflight: %s after %.1f m in %.1f s (mean %.2f m/s), mode %s\n", end_reason.c_str(), watch.distance_m,
                 sim_s, sim_s > 0 ? watch.distance_m / sim_s : 0.0, m.mode.c_str());
-    std::printf("contacts: %zu (%.1f m per contact)\n", watch.contacts.size(), per_contact);
+    std::printf("autonomous: %.1f m, %zu interventions: %.1f m per intervention%s; %zu contacts\n", watch.autonomous_m,
+                watch.interventions.size(), per_intervention, watch.interventions.empty() ? " (at least)" : "",
+                watch.contacts.size());
     std::printf("%-16s %-9s %6s %8s\n", "component", "state", "cpu%", "peak MB");
     for (const auto& [name, h] : watch.health)
       std::printf("%-16s %-9s %6.1f %8.1f\n", name.c_str(), h.state.c_str(), h.cpu_percent, h.peak_rss_bytes / 1e6);

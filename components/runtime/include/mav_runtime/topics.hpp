@@ -19,6 +19,7 @@ enum class Stream {
   kOdometry,           // nav_msgs/Odometry, the same state for ROS 2 viewers
   kGroundTruth,        // mav/GroundTruth from the simulator
   kCollision,          // mav/CollisionEvent from the simulator
+  kIntervention,       // mav/InterventionEvent: the simulator's safety pilot took over
   kStepAck,            // mav/StepAck, lockstep: "finished with step t" (sim only)
   kTrueDepth,          // sensor_msgs/Image 32FC1, ground-truth depth of each front frame (sim only)
   kVoPose,             // mav/VoPose with tracking status

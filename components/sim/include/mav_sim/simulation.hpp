@@ -3,6 +3,9 @@
 // wind, among the trees of a forest, with contacts detected and resolved. Advances in fixed
 // physics steps (integer nanoseconds, so two runs of the same options are bitwise identical)
 // and reports the truth once per truth period. DDS-free: the sim node publishes what it returns.
+// A safety pilot (safety_pilot.hpp, seed Sec. VI-C) may override the autopilot's set-point to
+// prevent a crash; it is off unless SimulationOptions::safety_pilot.enabled.
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -13,6 +16,7 @@
 #include "mav_config/config.hpp"
 #include "mav_sim/autopilot_guard.hpp"
 #include "mav_sim/quadrotor.hpp"
+#include "mav_sim/safety_pilot.hpp"
 #include "mav_sim/wind.hpp"
 #include "mav_world/forest.hpp"
 
@@ -27,6 +31,7 @@ struct SimulationOptions {
   QuadrotorParams quadrotor;         // key `quadrotor:`
   WindOptions wind;                  // key `wind:`
   GuardOptions guard;                // key `guard:`
+  SafetyPilotOptions safety_pilot;   // key `safety_pilot:` (disabled by default)
 
   std::int64_t physics_step_ns() const;
   int physics_steps_per_truth() const;
@@ -45,6 +50,8 @@ struct TruthSample {
   Eigen::Vector3d accel_world_mps2 = Eigen::Vector3d::Zero();
   Eigen::Vector3d wind_world_mps = Eigen::Vector3d::Zero();
   bool in_contact = false;
+  /// The safety pilot flies the vehicle (the flight software's commands are not flown).
+  bool pilot_in_control = false;
 };
 
 /// The vehicle's sphere touched a tree or the ground (reported once per contact, at its start).
@@ -68,12 +75,15 @@ class Simulation {
   std::optional<RejectReason> submit_command(const AttitudeSetpoint& command);
   /// Contacts that began since the last call.
   std::vector<ContactEvent> take_contacts();
+  /// The safety pilot's takeovers since the last call.
+  std::vector<InterventionEvent> take_interventions();
 
   std::int64_t time_ns() const { return t_ns_; }
   const AutopilotGuard& guard() const { return guard_; }
   const world::Forest& forest() const { return forest_; }
   const SimulationOptions& options() const { return options_; }
   std::uint64_t contact_count() const { return contacts_total_; }
+  const SafetyPilot& safety_pilot() const { return pilot_; }
 
  private:
   void physics_step();
@@ -86,11 +96,13 @@ class Simulation {
   Quadrotor quadrotor_;
   WindModel wind_;
   AutopilotGuard guard_;
+  SafetyPilot pilot_;
   std::int64_t t_ns_ = 0;
   Eigen::Vector3d wind_now_ = Eigen::Vector3d::Zero();
   bool in_contact_ = false;
   std::vector<ContactEvent> new_contacts_;
   std::uint64_t contacts_total_ = 0;
+  std::size_t interventions_taken_ = 0;  ///< pilot_.events() already handed out
 };
 
 }  // namespace mav::sim
