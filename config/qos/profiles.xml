@@ -83,6 +83,16 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
+    <!-- sensor_record: a reader of the sensor streams that must see every sample the transport delivers (recorders, the tests that count samples): still best effort, so it matches the sensor writers, with a deep history (400: the largest Fast DDS allows per instance by default, 2 s of IMU) so a reader thread descheduled on a loaded machine loses nothing it was sent. -->
+    <data_reader profile_name="sensor_record">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>400</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
     <!-- state: State-like streams (vehicle state, VO pose, wind, paths, clock): reliable so each reader converges to the newest value, keep-last-1 so a retransmission never delays a newer sample behind an older one. -->
     <data_writer profile_name="state">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>

@@ -96,18 +96,18 @@ FlightLog fly(const std::string& dir, int domain) {
         acks.publish(ack);
       });
   auto imu = runtime::make_subscriber<sensor_msgs::msg::ImuPubSubType>(
-      participant, topic(runtime::Stream::kImu), "sensor", [&](const sensor_msgs::msg::Imu&, const runtime::ReceiveInfo&) {
+      participant, topic(runtime::Stream::kImu), "sensor_record", [&](const sensor_msgs::msg::Imu&, const runtime::ReceiveInfo&) {
         std::lock_guard<std::mutex> lock(mutex);
         ++flight.imu;
       });
   auto front = runtime::make_subscriber<sensor_msgs::msg::ImagePubSubType>(
-      participant, topic(runtime::Stream::kFrontImage), "sensor",
+      participant, topic(runtime::Stream::kFrontImage), "sensor_record",
       [&](const sensor_msgs::msg::Image&, const runtime::ReceiveInfo&) {
         std::lock_guard<std::mutex> lock(mutex);
         ++flight.front_frames;
       });
   auto down = runtime::make_subscriber<sensor_msgs::msg::ImagePubSubType>(
-      participant, topic(runtime::Stream::kDownImage), "sensor",
+      participant, topic(runtime::Stream::kDownImage), "sensor_record",
       [&](const sensor_msgs::msg::Image&, const runtime::ReceiveInfo&) {
         std::lock_guard<std::mutex> lock(mutex);
         ++flight.down_frames;
@@ -148,8 +148,10 @@ TEST(SimLockstep, SameSeedsGiveTheSameFlight) {
   // The pilot flew it forward.
   EXPECT_GT(first.truth.back().p[0], 0.5);
   // One IMU sample per truth step and frames at their rates. These streams are best effort
-  // (the "sensor" profile) and this test's reader is not part of the lockstep, so under a
-  // loaded machine a few may be dropped on the way here: count them with a margin. The
+  // (the "sensor" profile) and this test's reader is not part of the lockstep; its deep
+  // "sensor_record" history keeps a descheduled reader from losing samples (with the sensor
+  // reader's depth of 10, 79 of 401 IMU samples arrived once on a loaded machine), and the
+  // counts keep a small margin. The
   // determinism above is exact because the truth is reliable and the pilot is in the loop.
   EXPECT_GE(first.imu, 380u);                                        // of 401
   EXPECT_NEAR(static_cast<double>(first.front_frames), 30.0, 3.0);  // 15 Hz over 2 s
