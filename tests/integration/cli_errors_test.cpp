@@ -112,6 +112,18 @@ TEST(CliErrors, MapperRefusesAnOutOfRangeResolution) {
   expect_one_line_error(run_command(bin_dir() + "/mav_mapper --config " + cfg), {cfg, "mapper.resolution_m", "-1"});
 }
 
+TEST(CliErrors, MissionFileWithoutAWorldNamesTheKey) {
+  const auto mission = write_file("mission_no_world.yaml", "speed_mps: 1.5\ndistance_m: 10\n");
+  expect_one_line_error(run_command(bin_dir() + "/mav fly --mission " + mission), {mission, "key 'world'"});
+}
+
+TEST(CliErrors, FlyRefusesAnUnknownMode) {
+  const std::string src = std::getenv("MAV_SOURCE_DIR") ? std::getenv("MAV_SOURCE_DIR") : ".";
+  const auto r = run_command(bin_dir() + "/mav fly --mission " + src + "/config/missions/demo.yaml --mode dead_reckoning");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("multi"), std::string::npos) << r.err;  // the allowed modes are listed
+}
+
 TEST(CliErrors, EveryExecutableHasHelp) {
   for (const std::string exe : {"mav", "mav_sensors", "mav_monitor", "mav_sim", "mav_state_estimator", "mav_controller",
                                  "mav_direct_vo", "mav_mapper", "mav_planner"}) {

@@ -61,7 +61,7 @@ struct ComponentHealth {
 struct FlightWatch {
   std::mutex mutex;
   std::int64_t t_ns = -1, start_t_ns = -1;
-  Eigen::Vector2d last_xy = Eigen::Vector2d::Zero();
+  Eigen::Vector2d last_xy = Eigen::Vector2d::Zero(), first_xy = Eigen::Vector2d::Zero();
   bool have_pos = false;
   double distance_m = 0.0;             // horizontal, all of it
   double autonomous_m = 0.0;           // while the flight software was in control
@@ -133,7 +133,10 @@ int run_mission_flight(const MissionFlightFlags& flags) {
       [&](const msg::GroundTruth& g, const runtime::ReceiveInfo&) {
         std::lock_guard<std::mutex> lock(watch.mutex);
         const Eigen::Vector2d xy(g.pos_w_m()[0], g.pos_w_m()[1]);
-        if (watch.start_t_ns < 0) watch.start_t_ns = g.header().t_ns();
+        if (watch.start_t_ns < 0) {
+          watch.start_t_ns = g.header().t_ns();
+          watch.first_xy = xy;
+        }
         watch.t_ns = g.header().t_ns();
         if (watch.have_pos) {
           const double step = (xy - watch.last_xy).norm();
@@ -241,6 +244,9 @@ int run_mission_flight(const MissionFlightFlags& flags) {
                            {"end", end_reason},
                            {"distance_m", watch.distance_m},
                            {"autonomous_distance_m", watch.autonomous_m},
+                           {"start_xy_m", {watch.first_xy.x(), watch.first_xy.y()}},
+                           {"end_xy_m", {watch.last_xy.x(), watch.last_xy.y()}},
+                           {"goal_progress_m", (m.goal_w_m - watch.first_xy).norm() - (m.goal_w_m - watch.last_xy).norm()},
                            {"interventions", watch.interventions.size()},
                            {"distance_per_intervention_m", per_intervention},
                            {"distance_per_intervention_is_lower_bound", watch.interventions.empty()},

@@ -1,0 +1,31 @@
+// End to end: `mav fly --mission` flies the whole system — sim, sensors, state estimator,
+// controller, direct VO, mapper, planner, monitor, each its own process over DDS — for 30 m
+// through the low-density forest in gusty wind (realtime), and the vehicle makes progress toward
+// the goal with at most one intervention of the simulator's safety pilot. The harness's own
+// outputs (summary, picture, the flight's deploy file) are checked too.
+#include <filesystem>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "process.hpp"
+
+TEST(MissionFlight, ThirtyMetresThroughTheLowDensityForest) {
+  const std::string src = std::getenv("MAV_SOURCE_DIR") ? std::getenv("MAV_SOURCE_DIR") : ".";
+  const std::string out = ::testing::TempDir() + "/mission_flight_" + std::to_string(::getpid());
+  std::filesystem::remove_all(out);
+  const auto r = mav::test::run_command(mav::test::bin_dir() + "/mav fly --mission " + src +
+                                        "/config/missions/demo.yaml --distance 30 --seed 1 --out " + out + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err << "\n" << mav::test::slurp(out + "/flight.log");
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["end"], "distance reached") << r.out;
+  EXPECT_GE(j["autonomous_distance_m"].get<double>(), 30.0);
+  EXPECT_LE(j["interventions"].get<int>(), 1) << r.out;
+  // Toward the goal, not just anywhere: at least half the distance flown brought it nearer.
+  EXPECT_GE(j["goal_progress_m"].get<double>(), 15.0) << r.out;
+  EXPECT_TRUE(j["all_components_clean"].get<bool>()) << r.out;
+  for (const char* c : {"sim", "sensors", "state_estimator", "controller", "direct_vo", "mapper", "planner"})
+    EXPECT_TRUE(j["components"].contains(c)) << c << " sent no heartbeat\n" << r.out;
+  for (const char* f : {"summary.json", "topdown.png", "deploy.yaml", "sim.yaml", "world.yaml", "flight.log"})
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+}
