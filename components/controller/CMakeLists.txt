@@ -23,6 +23,7 @@ mav_add_library(mav_controller_eval
     eval/excitation.cpp
     eval/course.cpp
     eval/wind_eval.cpp
+    eval/receding_horizon.cpp
   DEPS mav_controller_core mav_sim_core mav_world_core mav_common)
 
 # The node: build/bin/mav_controller.

@@ -7,7 +7,9 @@
 
 namespace mav::controller::eval {
 
-WindEvalResult wind_evaluation(const LinearModel& model, const CourseResult& flight) {
+WindEvalResult wind_evaluation(const LinearModel& learned, const CourseResult& flight) {
+  // Scored with the model the controller flew (its position-invariant form, controller.hpp).
+  const LinearModel model = learned.position_invariant();
   if (model.calm_error.samples <= 0)
     throw std::invalid_argument("controller::eval::wind_evaluation: the model has no calm-air error statistics");
   WindEvalResult r;

@@ -119,6 +119,12 @@ class ControllerComponent final : public runtime::Component {
                     << options_.controller.lookahead_m << " m, wind correction "
                     << (options_.controller.wind_correction ? "on" : "off")
                     << (log_ ? ", flight log " + options_.flight_log_csv : "");
+    // A model learned by an older sysid carries position coefficients; it is flown without them
+    // (Controller, LinearModel::position_invariant), re-identifying gives consistent calm-air stats.
+    const double coupling = LinearModel::load_yaml(options_.model_file).position_coupling();
+    if (coupling > 0.0)
+      ctx_.log.warn() << "model " << options_.model_file << ": A has position coefficients (largest " << coupling
+                      << "), flown position-invariant; re-identify it with mav sysid";
   }
 
   void start() override {

@@ -101,7 +101,7 @@ ControllerOptions ControllerOptions::from_config(const config::Node& node) {
 }
 
 Controller::Controller(const LinearModel& model, const ControllerOptions& options)
-    : model_(model), options_(options), wind_(model, options.wind) {
+    : model_(model.position_invariant()), options_(options), wind_(model_, options.wind) {
   options_.validate();
   model_.validate();
   lqr_ = design_lqr(model_.A, model_.B, options_.q_diag, options_.r_diag, options_.max_spectral_radius);
@@ -235,7 +235,8 @@ ControlOutput Controller::step(std::int64_t t_ns) {
   x_ref(kYaw) = x(kYaw) - e(kYaw);
 
   // 3-4. Steady input, LQR, limits.
-  InputVector u = steady_input(x_ref, w) - lqr_.K * e;
+  const InputVector u_ss = steady_input(x_ref, w);
+  InputVector u = u_ss - lqr_.K * e;
   Eigen::Vector2d tilt = u.head<2>();
   bool sat = false;
   if (tilt.norm() > options_.max_tilt_rad) {
@@ -274,6 +275,7 @@ ControlOutput Controller::step(std::int64_t t_ns) {
 
   out.mode = mode_;
   out.u_world = u;
+  out.u_steady = u_ss;
   out.x_ref = x_ref;
   out.error = e;
   out.saturated = sat;

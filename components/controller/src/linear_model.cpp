@@ -1,5 +1,6 @@
 #include "mav_controller/linear_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -56,6 +57,18 @@ StateVector LinearModel::one_step_error(const StateVector& x, const InputVector&
   StateVector e = x_next - predict(x, u);
   e(kYaw) = wrap_angle_rad(e(kYaw));
   return e;
+}
+
+LinearModel LinearModel::position_invariant() const {
+  LinearModel m = *this;
+  m.A.col(kX) = StateVector::Unit(kX);
+  m.A.col(kY) = StateVector::Unit(kY);
+  return m;
+}
+
+double LinearModel::position_coupling() const {
+  return std::max((A.col(kX) - StateVector::Unit(kX)).cwiseAbs().maxCoeff(),
+                  (A.col(kY) - StateVector::Unit(kY)).cwiseAbs().maxCoeff());
 }
 
 void LinearModel::validate(const std::string& source) const {

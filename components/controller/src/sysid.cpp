@@ -1,6 +1,7 @@
 #include "mav_controller/sysid.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iomanip>
 #include <numbers>
@@ -13,6 +14,8 @@ namespace mav::controller {
 namespace {
 
 constexpr const char* kOptionsName = "controller::SysIdOptions";
+/// Regressors of the fit: the velocities, yaw and the inputs (not the positions).
+constexpr int kFreeRegressors = 6;
 
 /// Gap-free runs of the log with yaw unwrapped along each run.
 struct Runs {
@@ -217,8 +220,25 @@ SysIdResult identify(const std::vector<FlightSample>& samples, const SysIdOption
     throw SysIdError("sysid: the data does not excite every state and input (regressor rank " +
                      std::to_string(res.rank) + " of 8; dependent: " + which + ")");
   }
-  const Eigen::MatrixXd theta_s = qr.solve(p.Y);  // 8 x 5, scaled
-  const Eigen::MatrixXd theta = scale.cwiseInverse().asDiagonal() * theta_s;
+  // The fit itself: positions are not regressors (A's x, y columns are e_x, e_y, see
+  // LinearModel::position_invariant): the position rows learn the increment p(t+1) - p(t), every
+  // row learns it from [vx, vy, yaw, u].
+  const std::array<int, kFreeRegressors> free = {kVx, kVy, kYaw, kStateDim + kRollW, kStateDim + kPitchW,
+                                                 kStateDim + kYawRate};
+  Eigen::MatrixXd Zf(p.Z.rows(), kFreeRegressors);
+  for (int j = 0; j < kFreeRegressors; ++j) Zf.col(j) = Zs.col(free[static_cast<std::size_t>(j)]);
+  Eigen::MatrixXd Yf = p.Y;
+  Yf.col(kX) -= p.Z.col(kX);
+  Yf.col(kY) -= p.Z.col(kY);
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qrf(Zf);
+  const Eigen::MatrixXd theta_f = qrf.solve(Yf);  // 6 x 5, scaled
+  Eigen::MatrixXd theta = Eigen::MatrixXd::Zero(kStateDim + kInputDim, kStateDim);  // 8 x 5: [A, B]^T
+  theta(kX, kX) = 1.0;
+  theta(kY, kY) = 1.0;
+  for (int j = 0; j < kFreeRegressors; ++j) {
+    const int r = free[static_cast<std::size_t>(j)];
+    theta.row(r) = theta_f.row(j) / scale(r);
+  }
   res.model.A = theta.topRows(kStateDim).transpose();
   res.model.B = theta.bottomRows(kInputDim).transpose();
   res.model.dt_s = runs.dt_s;

@@ -258,3 +258,54 @@ TEST(Controller, BenchmarkFixtureRunsFullSteps) {
   for (int i = 0; i < 100; ++i) s += std::abs(b.step_once());
   EXPECT_GT(s, 0.0);  // it commands something (the cost itself is measured, not asserted)
 }
+
+// A learned model with position coefficients (as the identification flight's position feedback
+// leaves them, config/controller/model.yaml: A(vx, x) = -0.0025, A(vy, y) = -0.0027): the
+// command must not depend on where in the world the same situation happens (the steady input
+// would otherwise hold 0.0025 m/s per step per metre against a force that is not there).
+TEST(Controller, CommandDoesNotDependOnWhereTheVehicleIs) {
+  LinearModel coupled = model();
+  coupled.A(kVx, kX) = -0.0025;
+  coupled.A(kVy, kY) = -0.0027;
+  coupled.A(kVx, kY) = 6e-5;
+  coupled.A(kYaw, kY) = 2e-4;
+  coupled.A(kX, kX) = 0.99993;
+  ASSERT_GT(coupled.position_coupling(), 0.002);
+  const LinearModel flown = Controller(coupled, options()).model();
+  EXPECT_EQ(flown.position_coupling(), 0.0);
+  EXPECT_EQ(flown.A.rightCols<3>(), coupled.A.rightCols<3>());  // velocity and yaw columns kept
+  EXPECT_EQ(flown.B, coupled.B);
+
+  // The same 2 s along a line at 1.5 m/s twice, the second 170 m from the first, with the wind
+  // bias fed forward and not (it would absorb a position term after a window, hiding it).
+  const Eigen::Vector3d offset(150.0, -80.0, 0.0);
+  for (const bool correction : {true, false}) {
+    ControllerOptions o = options();
+    o.wind_correction = correction;
+    std::vector<InputVector> u[2];
+    for (int i = 0; i < 2; ++i) {
+      Controller c(coupled, o);
+      const Eigen::Vector3d shift = i == 0 ? Eigen::Vector3d::Zero() : offset;
+      Plant p;
+      p.m = coupled.position_invariant();  // the true plant does not care where it is
+      p.x(kY) = 0.2;
+      for (int k = 0; k < 40; ++k) {
+        VehicleStateInput s = p.state();
+        s.pos_w_m += shift;
+        c.on_state(s);
+        if (k % 2 == 0) {
+          Trajectory t = straight(p.t_ns + 1, 10.0);
+          for (auto& q : t.points) q.pos_w_m += shift;
+          c.on_trajectory(t);
+        }
+        const ControlOutput out = c.step(p.t_ns);
+        p.apply(out);
+        u[i].push_back(out.u_world);
+      }
+      EXPECT_NEAR(p.x(kVx), 1.5, 0.1) << "flight " << i << ", correction " << correction;
+    }
+    double max_diff = 0.0;
+    for (std::size_t k = 0; k < u[0].size(); ++k) max_diff = std::max(max_diff, (u[1][k] - u[0][k]).cwiseAbs().maxCoeff());
+    EXPECT_LT(max_diff, 1e-9) << "correction " << correction;
+  }
+}

@@ -1,11 +1,13 @@
 // The simulator loop: the excitation flight is reproducible from its seed and identifies a model
 // with the physics' signs and scale; the identified model flies the course in calm air; the wind
-// evaluation's correction beats the original model on a windy flight.
+// evaluation's correction beats the original model on a windy flight; a long receding-horizon
+// flight in the simulator's gusty wind holds the planned speed 180 m from where the model was learned.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "mav_controller/sysid.hpp"
+#include "mav_controller_eval/receding_horizon.hpp"
 #include "mav_controller_eval/sim_loop.hpp"
 
 using namespace mav::controller;
@@ -80,4 +82,40 @@ TEST(Eval, CalmCourseAndWindCorrection) {
   EXPECT_GT(we.mean_error_original(kVy), 0.02);
   EXPECT_LT(std::abs(we.mean_error_corrected(kVy)), 0.3 * we.mean_error_original(kVy));
   EXPECT_GT(we.fraction_better, 0.6);
+}
+
+// The closed loop's speed runaway (2.5-3.7 m/s at a 1.5 m/s reference after ~50 s of flight): a
+// fresh 5 m trajectory from the vehicle every 0.1 s, 120 s along a 180 m path with turns, in the
+// wind of config/sim/sim.yaml, with and without the wind bias fed forward, on the identified
+// model and on it with the position coefficients an identification with position feedback
+// leaves (config/controller/model.yaml's). Before the controller flew the model
+// position-invariant, the steady input grew with the distance flown (0.0025 m/s per step per m
+// in the model) and the speed ran away once the bias was not applied.
+TEST(Eval, RecedingHorizonFlightHoldsTheSpeedFarFromTheOrigin) {
+  LinearModel coupled = identified().model;
+  coupled.A(kVx, kX) = -0.0025;
+  coupled.A(kVy, kY) = -0.0027;
+  coupled.A(kVy, kX) = 4.5e-4;
+  coupled.A(kYaw, kY) = 2e-4;
+  eval::RecedingHorizonOptions o;
+  o.duration_s = 120.0;
+  o.wind = eval::deploy_wind(3);
+  const Trajectory guide = eval::make_guide_path(200.0);
+  const LinearModel* models[] = {&identified().model, &coupled};
+  for (const LinearModel* m : models) {
+    for (const bool correction : {true, false}) {
+      ControllerOptions c;
+      c.wind_correction = correction;
+      const auto r = eval::fly_receding_horizon(*m, c, guide, o, /*settle_s=*/5.0);
+      const std::string what = std::string(m == &coupled ? "coupled model" : "identified model") +
+                               (correction ? ", correction on" : ", correction off");
+      EXPECT_GT(r.distance_m, 165.0) << what;
+      EXPECT_NEAR(r.mean_speed_mps, 1.5, 0.15) << what;
+      EXPECT_LT(r.max_speed_mps, 1.5 * 1.3) << what;
+      EXPECT_LT(r.rms_speed_error_mps, 0.2) << what;
+      EXPECT_LT(r.fraction_saturated, 0.05) << what;
+      EXPECT_EQ(r.rejected_trajectories, 0u) << what;
+      EXPECT_EQ(r.contacts, 0u) << what;
+    }
+  }
 }

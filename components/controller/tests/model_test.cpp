@@ -171,3 +171,29 @@ TEST(LinearModel, PointMassMatchesFineIntegration) {
   }
   EXPECT_LT((m.predict(x, u) - y).norm(), 1e-7);
 }
+
+TEST(LinearModel, PositionInvariantFormDropsOnlyThePositionColumns) {
+  LinearModel m = sample_model();
+  EXPECT_EQ(m.position_coupling(), 0.0);  // the point mass does not care where it is
+  m.A(kVx, kX) = -0.0025;
+  m.A(kYaw, kY) = 2e-4;
+  m.A(kY, kY) = 0.9999;
+  EXPECT_DOUBLE_EQ(m.position_coupling(), 0.0025);
+  const LinearModel p = m.position_invariant();
+  EXPECT_EQ(p.position_coupling(), 0.0);
+  EXPECT_EQ(p.A.col(kX), StateVector::Unit(kX));
+  EXPECT_EQ(p.A.col(kY), StateVector::Unit(kY));
+  EXPECT_EQ(p.A.rightCols<3>(), m.A.rightCols<3>());
+  EXPECT_EQ(p.B, m.B);
+  EXPECT_EQ(p.dt_s, m.dt_s);
+  EXPECT_EQ(p.calm_error.variance, m.calm_error.variance);
+  // Its one-step prediction is the same wherever the vehicle is.
+  StateVector x;
+  x << 3.0, -2.0, 1.5, 0.2, 0.4;
+  const InputVector u(0.01, 0.05, 0.1);
+  StateVector far = x;
+  far.head<2>() += Eigen::Vector2d(200.0, -50.0);
+  StateVector d = p.predict(far, u) - p.predict(x, u);
+  d.head<2>() -= Eigen::Vector2d(200.0, -50.0);
+  EXPECT_LT(d.cwiseAbs().maxCoeff(), 1e-12);
+}

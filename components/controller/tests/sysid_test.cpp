@@ -127,6 +127,40 @@ TEST(SysId, RefusesUnexcitedInputAndBadData) {
   EXPECT_THROW(identify(order), SysIdError);
 }
 
+// The attitude loop's lag, which the 5-state model leaves out: the plant responds to the previous
+// step's command. With position feedback in the excitation a free fit explains that lag with the
+// position (A(vx, x) != 0, a force that grows with the distance flown); the fit keeps A's position
+// columns at e_x, e_y whatever the data.
+TEST(SysId, PositionColumnsAreStructuralUnderAnUnmodelledLag) {
+  const LinearModel m = truth_model();
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> uni(-1.0, 1.0);
+  std::vector<FlightSample> log;
+  StateVector x = StateVector::Zero();
+  InputVector exc = InputVector::Zero(), u_prev = InputVector::Zero();
+  int hold = 0;
+  for (int k = 0; k < 4000; ++k) {
+    if (hold-- <= 0) {
+      exc << 0.15 * uni(rng), 0.15 * uni(rng), 0.8 * uni(rng);
+      hold = 1 + static_cast<int>(rng() % 10);
+    }
+    InputVector u = exc;
+    u(kRollW) += 0.05 * x(kVy) + 0.05 * x(kY);
+    u(kPitchW) += -0.05 * x(kVx) - 0.05 * x(kX);
+    log.push_back({static_cast<std::int64_t>(k) * 50'000'000LL, x, u});
+    x = m.predict(x, 0.5 * (u + u_prev));  // half of the command acts a step late
+    u_prev = u;
+  }
+  const SysIdResult r = identify(log);
+  EXPECT_EQ(r.rank, 8);
+  EXPECT_EQ(r.model.position_coupling(), 0.0);
+  EXPECT_EQ(r.model.A.col(kX), StateVector::Unit(kX));
+  EXPECT_EQ(r.model.A.col(kY), StateVector::Unit(kY));
+  // Still the plant's response to a tilt and its integrators.
+  EXPECT_NEAR(r.model.B(kVx, kPitchW), m.B(kVx, kPitchW), 0.3 * m.B(kVx, kPitchW));
+  EXPECT_NEAR(r.model.A(kX, kVx), m.A(kX, kVx), 0.05 * m.A(kX, kVx));
+}
+
 TEST(SysId, ScoreOfTheTrueModelIsPerfect) {
   const LinearModel m = truth_model();
   const FitScore f = score_model(m, simulate(m, 500, 0.0, 6));

@@ -18,6 +18,13 @@
 //   4. u = u_ss - K e (e = x - x_ref, yaw wrapped), tilt magnitude <= max_tilt_rad, tilt change
 //      <= max_tilt_rate_radps dt, |yaw rate| <= max_yaw_rate_radps;
 //   5. world tilts -> body roll/pitch at the current yaw; climb rate = k_z (z_ref - z), clamped.
+// The model is flown position-invariant (LinearModel::position_invariant): the LQR, the steady
+// input and the wind bias all use A with its x, y columns set to e_x, e_y. A learned position
+// coefficient (an artefact of the identification flight's position feedback) would otherwise be
+// a force that grows with the distance from where the model was learned: u_ss = B^-1 (I - A) x_ref
+// then commands more tilt the further the vehicle flies, the wind bias absorbs it only while it
+// is applied, and once the bias gate opens (a gust, a brake) the vehicle runs at twice the
+// reference speed with the tilt saturated.
 // Failsafe: no accepted trajectory younger than trajectory_timeout_s -> kBraking (v_ref = 0,
 // no position pull) until the speed is below brake_done_speed_mps -> kHolding at the position
 // where braking ended (or after max_brake_s, so that a wind cannot make it drift forever). A state older than state_timeout_s (or none) -> kNoState: level hover
@@ -82,6 +89,7 @@ struct ControlOutput {
   ControllerMode mode = ControllerMode::kNoState;
   bool step_accepted = true;          ///< false: t_ns not after the previous step (nothing computed)
   InputVector u_world = InputVector::Zero();  ///< the world-frame command sent (the flight log's u)
+  InputVector u_steady = InputVector::Zero(); ///< its steady-input (feed-forward) part, before the limits
   StateVector x = StateVector::Zero();        ///< the state used
   StateVector x_ref = StateVector::Zero();
   StateVector error = StateVector::Zero();    ///< x - x_ref as the LQR saw it
@@ -92,7 +100,8 @@ struct ControlOutput {
 
 class Controller {
  public:
-  /// Validates the options and the model, designs the LQR gain; throws config::ConfigError for
+  /// Validates the options and the model, takes its position-invariant form (model() returns
+  /// that), designs the LQR gain; throws config::ConfigError for
   /// bad options or model, LqrError for a closed loop that is not stable (refused), and
   /// WindEstimator's errors for a model without calm-air statistics.
   Controller(const LinearModel& model, const ControllerOptions& options);

@@ -35,6 +35,19 @@ struct LinearModel {
   /// The one-step error of the observed next state; its yaw component wrapped into (-pi, pi].
   StateVector one_step_error(const StateVector& x, const InputVector& u, const StateVector& x_next) const;
 
+  /// The model with A's x and y columns replaced by the unit vectors e_x, e_y: positions
+  /// integrate, nothing else depends on where the vehicle is. The air and the airframe are the
+  /// same everywhere, so a learned position coefficient can only be an artefact of the
+  /// identification flight: the excitation's position feedback (tilt -= k_p p) acts a step late
+  /// through the attitude loop, and a free fit explains that lag with p (in the simulator
+  /// A(vx, x) = -0.35 B(vx, pitch_w) k_p for k_p = 0.01 / 0.02 / 0.04 rad/m, and 0 for k_p = 0).
+  /// Within the few metres that flight covers it is invisible; 200 m away A(vx, x) = -0.0025
+  /// (m/s per step per m) is a phantom 0.5 m/s-per-step deceleration that the steady input then
+  /// holds against (the speed runaway of long flights, controller.hpp).
+  LinearModel position_invariant() const;
+  /// The largest |A(i, x) - [i == x]| and |A(i, y) - [i == y]|: 0 for a position-invariant model.
+  double position_coupling() const;
+
   /// Throws config::ConfigError naming `source`, the key and what was expected: non-finite
   /// entries, dt_s outside (0, 10], negative or non-finite calm variances.
   void validate(const std::string& source = "controller::LinearModel") const;

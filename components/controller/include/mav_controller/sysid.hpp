@@ -7,6 +7,13 @@
 // solved in the least-squares sense (column-pivoting QR of Z^T, so a rank-deficient Z, i.e. data
 // that does not excite every state and input, is detected and refused rather than fitted).
 //
+// A's position columns are not fitted: they are e_x, e_y (positions integrate, the dynamics do
+// not depend on where the vehicle is; LinearModel::position_invariant), so every row is fitted
+// on [vx, vy, yaw, u] and the position rows on the increment p(t+1) - p(t). A free fit learns
+// A(vx, x) ~ -0.35 B(vx, pitch_w) k_p from an excitation with position feedback k_p (the
+// feedback's part of the command acts a step late through the attitude loop), a term that is
+// invisible in the few metres the flight covers and a phantom force 100 m away.
+//
 // The log must have a fixed step: consecutive stamps that differ from dt by more than
 // step_tolerance are a gap and the pair across it is not used (the fit never spans a gap). Yaw is
 // unwrapped along each gap-free run so the yaw row stays linear across +-pi.
@@ -56,7 +63,7 @@ struct SysIdResult {
   FitScore holdout;             ///< pairs = 0 when holdout_fraction = 0
   long fit_pairs = 0;
   long gaps = 0;                ///< stamp differences that were not one step
-  int rank = 0;                 ///< of the regressor matrix (8 when fully excited)
+  int rank = 0;                 ///< of the regressor matrix [x; u] (8 when every state and input is excited)
 };
 
 /// Thrown for data that cannot give a model: too few pairs, non-finite values, stamps that do not
