@@ -1,7 +1,7 @@
 mav_add_library(mav_launch
   SOURCES src/deploy_file.cpp src/launch_plan.cpp src/line_buffer.cpp src/stop_signals.cpp
           src/child_process.cpp src/supervisor.cpp src/launch_command.cpp
-  DEPS mav_config CLI11::CLI11)
+  DEPS mav_config mav_link CLI11::CLI11)
 
 if(MAV_BUILD_TESTS)
   mav_add_test(launch_test

@@ -1,3 +1,7 @@
+# The link model and host blocks: pure (no Fast DDS), so the launcher can validate --link specs
+# without linking the middleware.
+mav_add_library(mav_link SOURCES src/link_emulation.cpp src/link_hosts.cpp)
+
 # The runtime every node shares: the only code that includes Fast DDS headers (besides the
 # generated types). Participants and QoS from XML, typed publish/subscribe, component
 # lifecycle, clocks, logging.
@@ -5,6 +9,7 @@ add_library(mav_runtime STATIC
   src/clock.cpp
   src/component.cpp
   src/counters.cpp
+  src/link_emulation_transport.cpp
   src/log.cpp
   src/loopback_transports.cpp
   src/participant.cpp
@@ -17,13 +22,18 @@ add_library(mav_runtime STATIC
   src/validators.cpp)
 target_include_directories(mav_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(mav_runtime PUBLIC mav_config mav_idl fastrtps fastcdr Threads::Threads CLI11::CLI11
+target_link_libraries(mav_runtime PUBLIC mav_config mav_idl mav_link fastrtps fastcdr Threads::Threads CLI11::CLI11
                                   PRIVATE tinyxml2)
 target_compile_definitions(mav_runtime PRIVATE MAV_SOURCE_DIR_PATH="${CMAKE_SOURCE_DIR}")
 
 if(MAV_BUILD_TESTS)
   mav_add_test(runtime_unit_test SOURCES tests/runtime_unit_test.cpp DEPS mav_runtime LABELS unit)
   mav_add_test(rate_meter_test SOURCES tests/rate_meter_test.cpp DEPS mav_runtime LABELS unit)
+  mav_add_test(runtime_link_emulation_test SOURCES tests/link_emulation_test.cpp tests/link_hosts_test.cpp
+               DEPS mav_link LABELS unit)
+  # Two participants on different hosts over every transport, and the emulated link's effects.
+  mav_add_test(runtime_transport_test SOURCES tests/transport_swap_test.cpp DEPS mav_runtime
+               LABELS integration TIMEOUT 60)
 endif()
 
 # Latency of the wrappers against raw Fast DDS calls (`mav bench dds`).

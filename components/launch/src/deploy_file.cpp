@@ -1,6 +1,8 @@
 #include "mav_launch/deploy_file.hpp"
 
 #include "mav_config/config.hpp"
+#include "mav_runtime/link_emulation.hpp"
+#include "mav_runtime/link_hosts.hpp"
 
 #include <unistd.h>
 
@@ -164,16 +166,40 @@ ComponentSpec parse_component(const Node& c, ComponentContext& ctx) {
   return spec;
 }
 
-HostSpec parse_host(const Node& hosts, const std::string& name, const std::string& default_transport,
-                    ComponentContext& ctx) {
+/// The canonical form of the `link` spec under `owner`, or `fallback` when the key is absent.
+std::string parse_link(const Node& owner, const std::string& fallback) {
+  if (!owner.has("link")) return fallback;
+  const std::string spec = owner.get_string("link", "");
+  try {
+    const auto options = runtime::parse_link_spec(spec);
+    return options.enabled() ? runtime::to_link_spec(options) : "";
+  } catch (const runtime::LinkSpecError& e) {
+    owner.fail("link", runtime::link_spec_help(), single_quoted(spec) + " (" + e.reason() + ")");
+  }
+}
+
+HostSpec parse_host(const Node& hosts, const std::string& name, const DeployFile& file, ComponentContext& ctx) {
   if (!hosts.has(name)) hosts.fail(name, "a mapping with 'components'", "nothing");
   const Node h = hosts.child(name);
   if (!h.is_map()) hosts.fail(name, "a mapping with 'components'", kind_of(h));
-  h.reject_unknown_keys({"transport", "components"});
+  h.reject_unknown_keys({"transport", "link", "components"});
 
   HostSpec host;
   host.name = name;
-  host.transport = h.get_enum("transport", default_transport, known_transports());
+  host.transport = h.get_enum("transport", file.transport, known_transports());
+  if (host.transport == kLossyTransport) {
+    host.link = parse_link(h, file.link);
+    try {
+      runtime::host_block(name);
+    } catch (const std::invalid_argument&) {
+      hosts.fail(name, std::string("a host named ") + lossy_host_names() + " (lossy-udp tells the two ends of the "
+                       "radio link apart by host name)", single_quoted(name));
+    }
+  } else if (h.has("link")) {
+    h.fail("link", std::string("no link on a host whose transport is not ") + kLossyTransport +
+                       " (the link emulation runs in that transport)",
+           single_quoted(h.get_string("link", "")) + " with transport " + host.transport);
+  }
   const Node comps = h.child("components");
   if (!comps.is_sequence() || comps.size() == 0) {
     h.fail("components", "a non-empty list of components", kind_of(comps));
@@ -187,8 +213,16 @@ HostSpec parse_host(const Node& hosts, const std::string& name, const std::strin
 std::string_view to_string(RestartPolicy policy) { return kPolicyNames[static_cast<int>(policy)]; }
 
 const std::vector<std::string>& known_transports() {
-  static const std::vector<std::string> names{"shm", "udp", "tcp"};
+  static const std::vector<std::string> names{"shm", "udp", "tcp", kLossyTransport};
   return names;
+}
+
+std::string lossy_host_names() {
+  std::string out;
+  for (const auto& b : runtime::host_blocks()) {
+    if (!b.name.empty()) out += (out.empty() ? "" : "|") + b.name;
+  }
+  return out;
 }
 
 std::vector<std::string> available_components(const fs::path& bin_dir) {
@@ -205,13 +239,14 @@ std::vector<std::string> available_components(const fs::path& bin_dir) {
 }
 
 DeployFile parse_deploy(const Node& root, const DeployPaths& paths) {
-  root.reject_unknown_keys({"domain", "transport", "qos", "vehicle", "hosts"});
+  root.reject_unknown_keys({"domain", "transport", "link", "qos", "vehicle", "hosts"});
   DeployFile d;
   d.file = root.file();
   ComponentContext ctx{paths, fs::absolute(paths.root).lexically_normal(), {}};
 
   d.domain = static_cast<int>(root.get_int("domain", d.domain, {0, 230}));
   d.transport = root.get_enum("transport", d.transport, known_transports());
+  d.link = parse_link(root, "");
   if (const std::string qos = root.get_string("qos", ""); !qos.empty()) {
     d.qos = require_existing_file(root, "qos", qos, ctx.root);
   }
@@ -225,7 +260,15 @@ DeployFile parse_deploy(const Node& root, const DeployPaths& paths) {
   if (!hosts.is_map() || hosts.size() == 0) {
     root.fail("hosts", "a non-empty mapping of host names to their components", kind_of(hosts));
   }
-  for (const auto& name : hosts.keys()) d.hosts.push_back(parse_host(hosts, name, d.transport, ctx));
+  for (const auto& name : hosts.keys()) d.hosts.push_back(parse_host(hosts, name, d, ctx));
+  const bool any_lossy = std::any_of(d.hosts.begin(), d.hosts.end(), [](const HostSpec& h) {
+    return h.transport == kLossyTransport;
+  });
+  if (!d.link.empty() && !any_lossy) {
+    root.fail("link", std::string("a link only with some host on transport: ") + kLossyTransport +
+                          " (the link emulation runs in that transport)",
+              single_quoted(d.link) + " with no " + kLossyTransport + " host");
+  }
   return d;
 }
 

@@ -87,13 +87,19 @@ void register_launch_command(CLI::App& app, LaunchEnvironment env) {
   auto domain = std::make_shared<int>(0);
   auto transport = std::make_shared<std::string>();
   auto vehicle = std::make_shared<std::string>();
+  auto link = std::make_shared<std::string>();
   auto duration = std::make_shared<double>(0.0);
   request->env = std::move(env);
 
   cmd->add_option("deploy_file", request->deploy_file, "Deploy file, e.g. deploy/all_in_one.yaml")->required();
   cmd->add_option("--host", request->hosts, "Run only this host of the file (repeatable; default: all)");
   CLI::Option* domain_opt = cmd->add_option("--domain", *domain, "DDS domain [0, 230], instead of the file's");
-  CLI::Option* transport_opt = cmd->add_option("--transport", *transport, "shm|udp|tcp, instead of the file's");
+  CLI::Option* transport_opt =
+      cmd->add_option("--transport", *transport, "shm|udp|tcp|lossy-udp, instead of the file's");
+  CLI::Option* link_opt = cmd->add_option(
+      "--link", *link,
+      "Emulate the vehicle-base station radio link on every host (lossy-udp), e.g. "
+      "loss=10,delay_ms=20,jitter_ms=5,rate_mbps=10,burst=3; 'off' for none");
   CLI::Option* vehicle_opt = cmd->add_option("--vehicle", *vehicle, "Vehicle id, instead of the file's");
   CLI::Option* duration_opt = cmd->add_option("--duration", *duration, "Stop by itself after S seconds");
   cmd->add_option("--grace", request->grace_s, "Seconds between SIGTERM and SIGKILL on stop (default 5)");
@@ -104,6 +110,7 @@ void register_launch_command(CLI::App& app, LaunchEnvironment env) {
     if (domain_opt->count() > 0) r.overrides.domain = *domain;
     if (transport_opt->count() > 0) r.overrides.transport = *transport;
     if (vehicle_opt->count() > 0) r.overrides.vehicle = *vehicle;
+    if (link_opt->count() > 0) r.overrides.link = *link;
     if (duration_opt->count() > 0) r.duration_s = *duration;
     const int status = run_launch(r);
     if (status != 0) throw CLI::RuntimeError(status);

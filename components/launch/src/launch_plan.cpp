@@ -1,6 +1,8 @@
 #include "mav_launch/launch_plan.hpp"
 
 #include "mav_config/config.hpp"
+#include "mav_runtime/link_emulation.hpp"
+#include "mav_runtime/link_hosts.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -22,16 +24,43 @@ bool contains(const std::vector<std::string>& items, const std::string& s) {
   return std::find(items.begin(), items.end(), s) != items.end();
 }
 
+/// The command line's link in canonical form ("" for "off"); validate_overrides() checked it.
+std::string override_link(const LaunchOverrides& o) {
+  const auto options = runtime::parse_link_spec(*o.link);
+  return options.enabled() ? runtime::to_link_spec(options) : "";
+}
+
+/// A host's transport and link after the command line: --transport wins, a --link (not "off")
+/// switches the host to lossy-udp, and --link replaces the host's link.
+struct HostLink {
+  std::string transport;
+  std::string link;  // only for lossy-udp
+};
+
+HostLink effective_link(const HostSpec& host, const LaunchOverrides& o) {
+  HostLink out{host.transport, host.link};
+  if (o.link) out.link = override_link(o);
+  if (o.transport) {
+    out.transport = *o.transport;
+  } else if (o.link && !out.link.empty()) {
+    out.transport = kLossyTransport;
+  }
+  if (out.transport != kLossyTransport) out.link.clear();
+  return out;
+}
+
 std::vector<std::string> standard_args(const DeployFile& deploy, const HostSpec& host,
                                        const ComponentSpec& c, const LaunchOverrides& o) {
+  const HostLink hl = effective_link(host, o);
   std::vector<std::string> argv{c.executable.string(),
                                 "--config", c.config.string(),
                                 "--domain", std::to_string(o.domain.value_or(deploy.domain)),
-                                "--transport", o.transport.value_or(host.transport)};
+                                "--transport", hl.transport};
   if (!deploy.qos.empty()) {
     argv.insert(argv.end(), {"--qos", deploy.qos.string()});
   }
-  argv.insert(argv.end(), {"--vehicle", o.vehicle.value_or(deploy.vehicle)});
+  argv.insert(argv.end(), {"--vehicle", o.vehicle.value_or(deploy.vehicle), "--host", host.name});
+  if (!hl.link.empty()) argv.insert(argv.end(), {"--link", hl.link});
   argv.insert(argv.end(), c.args.begin(), c.args.end());
   return argv;
 }
@@ -45,6 +74,21 @@ void validate_overrides(const LaunchOverrides& o) {
   if (o.transport && !contains(known_transports(), *o.transport)) {
     throw config::ConfigError(kCommandLine, "--transport", "one of " + join(known_transports(), "|"),
                               "'" + *o.transport + "'");
+  }
+  if (o.link) {
+    runtime::LinkEmulationOptions link;
+    try {
+      link = runtime::parse_link_spec(*o.link);
+    } catch (const runtime::LinkSpecError& e) {
+      throw config::ConfigError(kCommandLine, "--link", runtime::link_spec_help(),
+                                "'" + *o.link + "' (" + e.reason() + ")");
+    }
+    if (link.enabled() && o.transport && *o.transport != kLossyTransport) {
+      throw config::ConfigError(kCommandLine, "--link",
+                                std::string("--transport ") + kLossyTransport +
+                                    " or no --transport (a link runs every host on " + kLossyTransport + ")",
+                                "'" + *o.link + "' with --transport " + *o.transport);
+    }
   }
   if (o.vehicle) {
     const std::string& v = *o.vehicle;
@@ -72,6 +116,16 @@ std::vector<ProcessSpec> plan_launch(const DeployFile& deploy, const std::vector
   std::vector<ProcessSpec> out;
   for (const auto& host : deploy.hosts) {
     if (!hosts.empty() && !contains(hosts, host.name)) continue;
+    if (effective_link(host, overrides).transport == kLossyTransport) {
+      try {
+        runtime::host_block(host.name);
+      } catch (const std::invalid_argument&) {
+        throw config::ConfigError(deploy.file, "hosts." + host.name,
+                                  "a host named " + lossy_host_names() + " to run on " + kLossyTransport +
+                                      " (it tells the two ends of the radio link apart by host name)",
+                                  "'" + host.name + "'");
+      }
+    }
     for (const auto& c : host.components) {
       out.push_back(ProcessSpec{c.name, standard_args(deploy, host, c, overrides), c.env, c.restart});
     }

@@ -151,9 +151,9 @@ TEST_F(DeployFileTest, RangesAndEnums) {
   EXPECT_EQ(error_of("domain: 231\n" + one_component("")),
             "deploy/x.yaml: key 'domain': expected an integer in [0, 230], got 231");
   EXPECT_EQ(error_of("transport: carrier_pigeon\n" + one_component("")),
-            "deploy/x.yaml: key 'transport': expected one of shm|udp|tcp, got 'carrier_pigeon'");
+            "deploy/x.yaml: key 'transport': expected one of shm|udp|tcp|lossy-udp, got 'carrier_pigeon'");
   EXPECT_NE(error_of("hosts:\n  vehicle:\n    transport: ip\n    components: []\n")
-                .find("key 'hosts.vehicle.transport': expected one of shm|udp|tcp"),
+                .find("key 'hosts.vehicle.transport': expected one of shm|udp|tcp|lossy-udp"),
             std::string::npos);
   EXPECT_NE(error_of(one_component("max_restarts: 1001")).find("key 'hosts.vehicle.components[0].max_restarts'"),
             std::string::npos);
@@ -261,6 +261,52 @@ TEST_F(DeployFileTest, AvailableComponentsAreExecutableMavUnderscoreFiles) {
   std::filesystem::create_directories(tree.bin() / "mav_dir");
   EXPECT_EQ(mav::launch::available_components(tree.bin()), (std::vector<std::string>{"planner", "sensors"}));
   EXPECT_TRUE(mav::launch::available_components(tree.root() / "no_such_dir").empty());
+}
+
+TEST_F(DeployFileTest, LinkOfLossyHosts) {
+  // A file-wide link reaches every lossy-udp host; a host's own link replaces it; canonical form.
+  const DeployFile d = load(
+      "transport: lossy-udp\nlink: 'delay_ms=20, loss=10'\nhosts:\n"
+      "  vehicle:\n    components:\n      - {name: sensors, component: sensors, config: config/sensors/euroc.yaml}\n"
+      "  base_station:\n    link: 'loss=5,burst=3'\n    components:\n"
+      "      - {name: planner, component: planner, config: config/planner/default.yaml}\n"
+      "  sim:\n    link: 'off'\n    components:\n"
+      "      - {name: sim_planner, component: planner, config: config/planner/default.yaml}\n");
+  EXPECT_EQ(d.link, "loss=10,delay_ms=20");
+  ASSERT_EQ(d.hosts.size(), 3u);
+  EXPECT_EQ(d.hosts[0].transport, "lossy-udp");
+  EXPECT_EQ(d.hosts[0].link, "loss=10,delay_ms=20");
+  EXPECT_EQ(d.hosts[1].link, "loss=5,burst=3");
+  EXPECT_EQ(d.hosts[2].link, "");
+  // Without any link, lossy-udp is plain udp with the host's participant ids.
+  EXPECT_EQ(load("transport: lossy-udp\n" + one_component("")).hosts[0].link, "");
+}
+
+TEST_F(DeployFileTest, BadLinksNameTheKeyAndTheAllowedForms) {
+  const std::string bad = error_of("transport: lossy-udp\nlink: loss=200\n" + one_component(""));
+  EXPECT_EQ(bad.rfind("deploy/x.yaml: key 'link': expected 'off' or comma-separated key=value items, any subset: "
+                      "loss=[0, 100] percent", 0),
+            0u)
+      << bad;
+  EXPECT_NE(bad.find(", got 'loss=200' (loss=200 is outside [0, 100])"), std::string::npos) << bad;
+  EXPECT_NE(error_of("transport: lossy-udp\n" + std::string("hosts:\n  vehicle:\n    link: lag=3\n    components:\n"
+                                                             "      - {name: s, component: sensors, config: "
+                                                             "config/sensors/euroc.yaml}\n"))
+                .find("key 'hosts.vehicle.link': expected 'off' or"),
+            std::string::npos);
+  // A link needs the transport that emulates it.
+  EXPECT_EQ(error_of("link: loss=10\n" + one_component("")),
+            "deploy/x.yaml: key 'link': expected a link only with some host on transport: lossy-udp (the link "
+            "emulation runs in that transport), got 'loss=10' with no lossy-udp host");
+  EXPECT_EQ(error_of("hosts:\n  vehicle:\n    transport: udp\n    link: loss=10\n    components:\n"
+                     "      - {name: s, component: sensors, config: config/sensors/euroc.yaml}\n"),
+            "deploy/x.yaml: key 'hosts.vehicle.link': expected no link on a host whose transport is not lossy-udp "
+            "(the link emulation runs in that transport), got 'loss=10' with transport udp");
+  // lossy-udp tells the ends of the link apart by host name.
+  EXPECT_EQ(error_of("transport: lossy-udp\nhosts:\n  groundstation:\n    components:\n"
+                     "      - {name: s, component: sensors, config: config/sensors/euroc.yaml}\n"),
+            "deploy/x.yaml: key 'hosts.groundstation': expected a host named sim|vehicle|base_station (lossy-udp "
+            "tells the two ends of the radio link apart by host name), got 'groundstation'");
 }
 
 }  // namespace

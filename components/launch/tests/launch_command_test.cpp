@@ -56,9 +56,9 @@ TEST_F(LaunchCommandTest, DryRunPrintsOneQuotedCommandPerComponent) {
   const std::string r = tree.root().string();
   EXPECT_EQ(out.str(),
             "env MAV_LOG=debug " + r + "/bin/mav_sensors --config " + r + "/config/sensors/euroc.yaml --domain 42"
-            " --transport udp --qos " + r + "/config/qos/profiles.xml --vehicle mav1 --rate 1.0\n" +
+            " --transport udp --qos " + r + "/config/qos/profiles.xml --vehicle mav1 --host vehicle --rate 1.0\n" +
             r + "/bin/mav_planner --config '" + r + "/config/planner/my planner.yaml' --domain 42"
-            " --transport shm --qos " + r + "/config/qos/profiles.xml --vehicle mav1\n");
+            " --transport shm --qos " + r + "/config/qos/profiles.xml --vehicle mav1 --host base_station\n");
   EXPECT_EQ(err.str(), "");
 }
 
@@ -71,7 +71,7 @@ TEST_F(LaunchCommandTest, HostsAndOverrides) {
   ASSERT_EQ(run(r), 0) << err.str();
   EXPECT_EQ(out.str().find("mav_sensors"), std::string::npos);
   EXPECT_NE(out.str().find("--domain 3 --transport tcp --qos"), std::string::npos) << out.str();
-  EXPECT_NE(out.str().find("--vehicle mav7\n"), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("--vehicle mav7 --host base_station\n"), std::string::npos) << out.str();
 }
 
 TEST_F(LaunchCommandTest, ErrorsExitTwoWithOneLine) {
@@ -98,7 +98,13 @@ TEST_F(LaunchCommandTest, ErrorsExitTwoWithOneLine) {
   r = request("deploy/two.yaml");
   r.overrides.transport = "serial";
   EXPECT_EQ(run(r), 2);
-  EXPECT_EQ(err.str(), "command line: key '--transport': expected one of shm|udp|tcp, got 'serial'\n");
+  EXPECT_EQ(err.str(), "command line: key '--transport': expected one of shm|udp|tcp|lossy-udp, got 'serial'\n");
+
+  r = request("deploy/two.yaml");
+  r.overrides.link = "loss=ten";
+  EXPECT_EQ(run(r), 2);
+  EXPECT_NE(err.str().find("command line: key '--link': expected 'off' or"), std::string::npos) << err.str();
+  EXPECT_NE(err.str().find("got 'loss=ten' (loss='ten' is not a number)\n"), std::string::npos) << err.str();
 
   r = request("deploy/two.yaml");
   r.duration_s = 0;
@@ -128,6 +134,15 @@ TEST_F(LaunchCommandTest, SubcommandParsesItsOptions) {
   EXPECT_NE(printed.find("mav_sensors --config"), std::string::npos) << printed;
   EXPECT_NE(printed.find("--domain 9 --transport tcp"), std::string::npos) << printed;
   EXPECT_EQ(printed.find("mav_planner"), std::string::npos) << printed;
+
+  CLI::App linked("mav");
+  mav::launch::register_launch_command(linked, LaunchEnvironment{tree.root(), tree.bin()});
+  testing::internal::CaptureStdout();
+  linked.parse("launch " + file + " --link loss=10,delay_ms=20 --dry-run", false);
+  const std::string with_link = testing::internal::GetCapturedStdout();
+  EXPECT_NE(with_link.find("--transport lossy-udp"), std::string::npos) << with_link;
+  EXPECT_NE(with_link.find("--host vehicle --link loss=10,delay_ms=20 --rate 1.0\n"), std::string::npos) << with_link;
+  EXPECT_NE(with_link.find("--host base_station --link loss=10,delay_ms=20\n"), std::string::npos) << with_link;
 }
 
 }  // namespace

@@ -36,7 +36,7 @@ TEST(LaunchRun, RunsTheDeployFileWithTheStandardArguments) {
   const std::string o = out.str();
   const std::string root = tree.root().string();
   EXPECT_NE(o.find("[first] args: --config " + root + "/config/child.yaml --domain 42 --transport udp --qos " + root +
-                   "/config/qos/profiles.xml --vehicle mav1 --show-args\n"),
+                   "/config/qos/profiles.xml --vehicle mav1 --host vehicle --show-args\n"),
             std::string::npos)
       << o;
   EXPECT_NE(o.find("[first] env: from_deploy\n"), std::string::npos) << o;

@@ -144,7 +144,10 @@ struct BenchParticipants {
     dds::DomainParticipantQos pqos;
     factory->get_participant_qos_from_profile("wired", pqos);
     pqos.name(name);
-    apply_transport(o.transport, o.domain_id, pqos);
+    TransportRequest request;
+    request.transport = o.transport;
+    request.domain_id = o.domain_id;
+    const auto probe_lock = apply_transport(request, pqos);
     return factory->create_participant(o.domain_id, pqos);
   }
 

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "mav_runtime/link_emulation.hpp"
 #include "mav_runtime/process_stats.hpp"
 #include "mav_runtime/pubsub.hpp"
 #include "mav_systemPubSubTypes.h"
@@ -19,6 +20,8 @@ struct CommonFlags {
   std::string config_file;
   int domain_id = 0;
   std::string transport = "shm";
+  std::string host;
+  std::string link = "off";
   std::string qos_file;
   std::string participant_profile = "wired";
   std::string vehicle_id = "mav1";
@@ -80,8 +83,11 @@ int run_component(int argc, char** argv, const ComponentSpec& spec) {
   app.add_option("--config", flags.config_file, "component configuration (YAML)")->check(CLI::ExistingFile);
   app.add_option("--domain", flags.domain_id, "DDS domain id (env MAV_DOMAIN)")->check(CLI::Range(0, 230))
       ->capture_default_str();
-  app.add_option("--transport", flags.transport, "shm|udp|tcp on 127.0.0.1, or the XML profile's")
-      ->check(CLI::IsMember({"shm", "udp", "tcp", "profile"}))->capture_default_str();
+  app.add_option("--transport", flags.transport, "shm|udp|tcp|lossy-udp on 127.0.0.1, or the XML profile's")
+      ->check(CLI::IsMember(transport_names()))->capture_default_str();
+  app.add_option("--host", flags.host, "deploy host of this process (sim|vehicle|base_station); lossy-udp emulates "
+                                       "the link between the vehicle and base-station sides");
+  app.add_option("--link", flags.link, "lossy-udp link emulation: " + link_spec_help())->capture_default_str();
   app.add_option("--qos", flags.qos_file, "Fast DDS XML profiles (default config/qos/profiles.xml)");
   app.add_option("--participant-profile", flags.participant_profile, "participant profile in the QoS file")
       ->capture_default_str();
@@ -120,6 +126,12 @@ int run_component(int argc, char** argv, const ComponentSpec& spec) {
     popts.qos_file = flags.qos_file;
     popts.participant_profile = flags.participant_profile;
     popts.transport = parse_transport(flags.transport);
+    popts.host = flags.host;
+    popts.link = parse_link_spec(flags.link);
+    if (popts.link.enabled() && popts.transport != Transport::kLossyUdp) {
+      throw std::invalid_argument("--link " + flags.link + " needs --transport lossy-udp, got --transport " +
+                                  flags.transport);
+    }
     popts.name = flags.vehicle_id + "/" + flags.instance_name;
     Participant participant(popts, log, counters);
 

@@ -20,6 +20,7 @@
 #include <stdexcept>
 
 #include "loopback_transports.hpp"
+#include "mav_runtime/link_hosts.hpp"
 #include "qos_profiles.hpp"
 #include "raw_type.hpp"
 
@@ -278,16 +279,33 @@ Participant::Participant(const ParticipantOptions& options, Logger& log, Counter
     throw std::runtime_error("Fast DDS has no participant profile '" + options.participant_profile + "'");
   }
   pqos.name(options.name);
-  if (options.transport == Transport::kTcp) {
-    log.warn() << "transport tcp is experimental: discovery over it is not reliable yet; use shm or udp";
+  TransportRequest request;
+  request.transport = options.transport;
+  request.domain_id = options.domain_id;
+  request.host = options.host;
+  request.link = options.link;
+  if (options.transport == Transport::kLossyUdp) {
+    options.link.validate();
+    request.counters = {&counters.get("link.emulated"), &counters.get("link.lost"),
+                        &counters.get("link.queue_drops")};
   }
-  apply_transport(options.transport, options.domain_id, pqos);
+  // The lock (lossy-udp, tcp) keeps the probed ports ours until Fast DDS has bound them.
+  const std::unique_ptr<PortProbeLock> probe_lock = apply_transport(request, pqos);
 
   dds::StatusMask mask = dds::StatusMask::none();
   impl_->participant = factory->create_participant(options.domain_id, pqos, &impl_->discovery, mask);
   if (impl_->participant == nullptr) {
     throw std::runtime_error("Fast DDS refused to create a participant on domain " + std::to_string(options.domain_id) +
                              " with transport " + std::string(to_string(options.transport)));
+  }
+  if (options.transport == Transport::kLossyUdp) {
+    const auto id = pqos.wire_protocol().participant_id;
+    if (options.link.enabled() && host_block(options.host).side != LinkSide::kNone) {
+      log.info() << "lossy-udp: host " << options.host << " (participant id " << id << "), link "
+                 << to_link_spec(options.link) << " on traffic to the other side of the radio link";
+    } else {
+      log.debug() << "lossy-udp: host '" << options.host << "' (participant id " << id << "), no link emulation";
+    }
   }
   impl_->publisher = impl_->participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   impl_->subscriber = impl_->participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);

@@ -40,6 +40,14 @@ TEST(Transport, ParsesKnownNamesOnly) {
   EXPECT_EQ(parse_transport("udp"), Transport::kUdp);
   EXPECT_EQ(to_string(parse_transport("shm")), "shm");
   EXPECT_THROW(parse_transport("carrier-pigeon"), std::invalid_argument);
+  EXPECT_EQ(parse_transport("lossy-udp"), Transport::kLossyUdp);
+  for (const auto& name : transport_names()) EXPECT_EQ(to_string(parse_transport(name)), name);
+  try {
+    parse_transport("ip");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "transport must be one of shm|udp|tcp|lossy-udp|profile, got 'ip'");
+  }
 }
 
 TEST(SimClock, AdvancesOnlyForwardAndWakesSleepers) {

@@ -5,6 +5,11 @@
 // flight and a bench test differ only in the file named on the command line. Everything is
 // validated on load, with errors that name the file and the key path, because a typo found in
 // the field after take-off is far more expensive than one refused at launch.
+//
+// Transports: `transport: shm|udp|tcp|lossy-udp` at the top (default of every host) or per host.
+// lossy-udp emulates the radio link between the vehicle side (hosts sim, vehicle) and the base
+// station (host base_station): `link: "loss=10,delay_ms=20,jitter_ms=5,rate_mbps=10,burst=3"`
+// at the top (every lossy-udp host) or per lossy-udp host (mav_runtime/link_emulation.hpp).
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -48,13 +53,19 @@ struct HostSpec {
   std::string name;
   std::string transport;  ///< effective transport: the host override or the file default
   std::vector<ComponentSpec> components;
+  /// Effective link emulation of a lossy-udp host, as a canonical spec ("loss=10,delay_ms=20"):
+  /// the host's `link:` or the file's; empty for none.
+  std::string link;
 };
 
 /// A whole validated deploy file.
 struct DeployFile {
   std::string file;        ///< the name used in messages (as the user gave it)
   int domain = 0;          ///< default DDS domain, [0, 230]
-  std::string transport = "shm";  ///< default transport of every host: shm|udp|tcp
+  std::string transport = "shm";  ///< default transport of every host: shm|udp|tcp|lossy-udp
+  /// Default link emulation of the lossy-udp hosts (canonical spec; empty: none). The link is
+  /// emulated between the vehicle side (sim, vehicle) and the base station only.
+  std::string link;
   std::filesystem::path qos;      ///< absolute Fast DDS XML profiles file; empty when not given
   std::string vehicle = "mav1";   ///< vehicle id, also the topic namespace
   std::vector<HostSpec> hosts;    ///< in file order
@@ -68,6 +79,13 @@ struct DeployPaths {
 
 /// The transports a deploy file or the command line may name, for validation and messages.
 const std::vector<std::string>& known_transports();
+
+/// The transport that emulates the radio link, and that a `link` needs.
+inline constexpr const char* kLossyTransport = "lossy-udp";
+
+/// The host names a lossy-udp host may have ("sim|vehicle|base_station"): the emulation tells
+/// the two ends of the link apart by them.
+std::string lossy_host_names();
 
 /// Component kinds present in `bin_dir`: every executable mav_<kind>, sorted, without `mav`
 /// itself. Used to tell a typo in `component:` from a component that was not built.

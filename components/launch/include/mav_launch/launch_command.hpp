@@ -1,6 +1,6 @@
 #pragma once
-// `mav launch deploy/<file>.yaml [--host NAME]... [--domain N] [--transport shm|udp|tcp]
-//  [--vehicle ID] [--duration S] [--grace S] [--dry-run]`
+// `mav launch deploy/<file>.yaml [--host NAME]... [--domain N] [--transport shm|udp|tcp|lossy-udp]
+//  [--link loss=10,delay_ms=20,...|off] [--vehicle ID] [--duration S] [--grace S] [--dry-run]`
 //
 // The one way to start a deployment, so the arguments every component gets are built in one
 // place. Exit status: 0 clean, 1 a component failed or had to be killed, 2 the deploy file or

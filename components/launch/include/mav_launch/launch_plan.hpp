@@ -17,6 +17,9 @@ struct LaunchOverrides {
   std::optional<int> domain;             ///< replaces `domain`
   std::optional<std::string> transport;  ///< replaces `transport` of the file and of every host
   std::optional<std::string> vehicle;    ///< replaces `vehicle`
+  /// `mav launch --link SPEC`: replaces the link of every host ("off": no emulation). A link
+  /// switches every host to lossy-udp, so --link with another --transport is refused.
+  std::optional<std::string> link;
 };
 
 /// Throws mav::config::ConfigError (file "command line", key "--domain" etc.) for an override
@@ -24,9 +27,9 @@ struct LaunchOverrides {
 void validate_overrides(const LaunchOverrides& overrides);
 
 /// The processes of `hosts` (all hosts of the file when empty), in file order. Each gets
-/// `--config <abs> --domain <N> --transport <t> [--qos <abs>] --vehicle <id>` and then its
-/// extra args. An unknown host throws ConfigError naming the file, key 'hosts' and the hosts
-/// the file has.
+/// `--config <abs> --domain <N> --transport <t> [--qos <abs>] --vehicle <id> --host <host>
+/// [--link <spec>]` and then its extra args; --link only on a lossy-udp host with a link. An
+/// unknown host throws ConfigError naming the file, key 'hosts' and the hosts the file has.
 std::vector<ProcessSpec> plan_launch(const DeployFile& deploy, const std::vector<std::string>& hosts,
                                      const LaunchOverrides& overrides);
 

@@ -1,6 +1,7 @@
 #pragma once
 // A DDS participant of one component: created from an XML participant profile, with its
-// transport restricted to loopback or taken from the profile, and the factory of typed
+// transport restricted to loopback (optionally with the radio link emulated) or taken from the
+// profile, and the factory of typed
 // publishers and subscribers. This header does not include Fast DDS headers: the generated
 // PubSubTypes a node uses already bring the one it needs (TopicDataType).
 #include <chrono>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "mav_runtime/counters.hpp"
+#include "mav_runtime/link_emulation.hpp"
 #include "mav_runtime/log.hpp"
 #include "mav_runtime/transport.hpp"
 
@@ -27,6 +29,12 @@ struct ParticipantOptions {
   std::string participant_profile = "wired";
   Transport transport = Transport::kShm;
   std::string name = "mav";               // participant name, shown by discovery tools
+  /// Deploy host this participant runs on (sim|vehicle|base_station, "" = none: a tool). Only
+  /// lossy-udp uses it: it picks the participant-id block that tells the hosts apart.
+  std::string host;
+  /// lossy-udp: what the radio link does to this participant's datagrams to the other side of
+  /// the link (the base station for vehicle and sim hosts, and the reverse). Ignored otherwise.
+  LinkEmulationOptions link;
 };
 
 /// When a sample was written (source clock) and taken here (local wall clock), in ns.
