@@ -1,4 +1,11 @@
-# The `mav` command-line tool: launch, topic list/hz/echo, bench, dataset, eval.
+# The `mav` command-line tool: launch, topic list/hz/echo, bench, dataset, eval, fly.
+# The flight reports and the campaign's arithmetic are a pure library of their own (unit-tested
+# without DDS): campaign file, pooling, Fig. 6 example frames, the HTML report.
+mav_add_library(mav_tools_reports
+  SOURCES src/campaign.cpp src/flight_frames.cpp src/flight_report.cpp
+  DEPS mav_config mav_evaluation_core mav_sensors_core nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
+target_include_directories(mav_tools_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+
 add_executable(mav
   src/bench_base_station.cpp
   src/bench_command.cpp
@@ -7,9 +14,11 @@ add_executable(mav
   src/dataset_command.cpp
   src/eval_command.cpp
   src/eval_estimator_command.cpp
+  src/eval_flight_command.cpp
   src/eval_imu_command.cpp
   src/eval_vo_command.cpp
   src/eval_wind_command.cpp
+  src/flight_watch.cpp
   src/fly_command.cpp
   src/mission_command.cpp
   src/mission_files.cpp
@@ -22,7 +31,11 @@ add_executable(mav
   src/tool_participant.cpp
   src/topic_command.cpp
   src/vo_sequence.cpp)
-target_link_libraries(mav PRIVATE mav_runtime mav_runtime_bench mav_introspection mav_launch mav_sensors_core mav_sim_core mav_world_core
+target_link_libraries(mav PRIVATE mav_tools_reports mav_runtime mav_runtime_bench mav_introspection mav_launch mav_sensors_core mav_sim_core mav_world_core
                       mav_evaluation_core mav_geometry_core mav_controller_eval mav_direct_vo_core mav_direct_vo_sim mav_planner_core mav_mapper_sim mav_state_estimator_eval
                       nlohmann_json::nlohmann_json CLI11::CLI11 yaml-cpp)
 
+
+if(MAV_BUILD_TESTS)
+  mav_add_test(tools_reports_test SOURCES tests/reports_test.cpp DEPS mav_tools_reports LABELS unit)
+endif()

@@ -2,7 +2,8 @@
 // controller, direct VO, mapper, planner, monitor, each its own process over DDS — for 30 m
 // through the low-density forest in gusty wind (realtime), and the vehicle makes progress toward
 // the goal with at most one intervention of the simulator's safety pilot. The harness's own
-// outputs (summary, picture, the flight's deploy file) are checked too.
+// outputs (summary, report page, pictures, per-stage pipeline records, the flight's deploy
+// file) are checked too.
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -26,6 +27,17 @@ TEST(MissionFlight, ThirtyMetresThroughTheLowDensityForest) {
   EXPECT_TRUE(j["all_components_clean"].get<bool>()) << r.out;
   for (const char* c : {"sim", "sensors", "state_estimator", "controller", "direct_vo", "mapper", "planner"})
     EXPECT_TRUE(j["components"].contains(c)) << c << " sent no heartbeat\n" << r.out;
-  for (const char* f : {"summary.json", "topdown.png", "deploy.yaml", "sim.yaml", "world.yaml", "flight.log"})
+  for (const char* f : {"summary.json", "topdown.png", "deploy.yaml", "sim.yaml", "world.yaml", "flight.log",
+                        "report.html", "latency.png", "resources.png"})
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+  // Every camera frame's way through the chain is followed: each stage, down to the controller's
+  // command on the plan of that frame, was reached by frames (the figures themselves are for
+  // docs/results.md: no timing here).
+  ASSERT_TRUE(j.contains("pipeline")) << r.out;
+  ASSERT_EQ(j["pipeline"]["stages"].size(), 6u);
+  for (const auto& s : j["pipeline"]["stages"]) EXPECT_GT(s["frames"].get<int>(), 0) << s.dump();
+  EXPECT_GT(j["pipeline"]["realtime_factor"].get<double>(), 0.0);
+  // The Fig. 6-style example (image | estimated depth | true depth) of the report.
+  ASSERT_FALSE(j["frames"].empty()) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(out + "/" + j["frames"][0]["file"].get<std::string>()));
 }

@@ -148,7 +148,9 @@ class ControllerComponent final : public runtime::Component {
         [this](const msg::Trajectory& m, const runtime::ReceiveInfo&) {
           std::lock_guard<std::mutex> lock(mutex_);
           const TrajectoryCheck check = controller_->on_trajectory(from_msg(m));
-          if (!check.ok()) {
+          if (check.ok()) {
+            flown_perception_t_ns_ = m.perception_t_ns();
+          } else {
             ++rejected_trajectories_;
             ctx_.log.warn() << "trajectory " << m.header().seq() << " refused (" << to_string(check.reason)
                             << "): " << check.detail << "; keeping the last good one";
@@ -190,13 +192,17 @@ class ControllerComponent final : public runtime::Component {
       next_ns += period_ns_;
       if (next_ns <= now) next_ns = now + period_ns_;
       ControlOutput out;
+      std::int64_t perception_t_ns = 0;
       {
         std::lock_guard<std::mutex> lock(mutex_);
         out = controller_->step(now);
+        if (out.mode == ControllerMode::kTracking) perception_t_ns = flown_perception_t_ns_;
       }
       if (!out.step_accepted) continue;
       ++steps_;
-      command_pub_.publish(to_msg(out.command, ctx_.vehicle_id, seq_));
+      msg::AttitudeCommand command = to_msg(out.command, ctx_.vehicle_id, seq_);
+      command.trajectory_perception_t_ns(perception_t_ns);
+      command_pub_.publish(command);
       wind_pub_.publish(to_msg(out.wind, now, ctx_.vehicle_id, seq_));
       ++seq_;
       if (out.mode != previous) {
@@ -227,6 +233,7 @@ class ControllerComponent final : public runtime::Component {
   std::atomic<std::uint64_t>& steps_;
   std::unique_ptr<FlightLogWriter> log_;
   std::uint32_t seq_ = 0;
+  std::int64_t flown_perception_t_ns_ = 0;  // guarded by mutex_: the latency chain's last link
   runtime::Publisher<msg::AttitudeCommandPubSubType> command_pub_;
   runtime::Publisher<msg::WindEstimatePubSubType> wind_pub_;
   runtime::Subscriber<msg::VehicleStatePubSubType> states_;

@@ -115,13 +115,21 @@ cv::Mat draw_bar_chart(const BarChart& chart, cv::Size size_px) {
                                   std::to_string(s.values.size()) + " values for " +
                                   std::to_string(chart.categories.size()) + " categories");
     }
+    if (!s.errors.empty() && s.errors.size() != s.values.size()) {
+      throw std::invalid_argument("bar chart '" + chart.title + "': series '" + s.name + "' has " +
+                                  std::to_string(s.errors.size()) + " errors for " +
+                                  std::to_string(s.values.size()) + " values");
+    }
   }
+  const auto error_of = [](const BarSeries& s, std::size_t i) {
+    return s.errors.empty() || !std::isfinite(s.errors[i]) ? 0.0 : std::abs(s.errors[i]);
+  };
   cv::Mat image(size_px, CV_8UC3, kWhite);
   double top = chart.y_max;
   if (top <= 0.0) {
     for (const BarSeries& s : chart.series) {
-      for (const double v : s.values) {
-        if (std::isfinite(v)) top = std::max(top, v);
+      for (std::size_t i = 0; i < s.values.size(); ++i) {
+        if (std::isfinite(s.values[i])) top = std::max(top, s.values[i] + error_of(s, i));
       }
     }
     for (const ReferenceLine& r : chart.references) top = std::max(top, r.value);
@@ -144,7 +152,17 @@ cv::Mat draw_bar_chart(const BarChart& chart, cv::Size size_px) {
       const int top_px = f.py(std::min(v, top));
       cv::rectangle(image, cv::Point(left, top_px), cv::Point(right, f.py(0.0)),
                     color_or_palette(chart.series[s].color_bgr, s), cv::FILLED);
-      put_centered(image, format_tick(v), cv::Point((left + right) / 2, top_px - 10), 0.4);
+      const double err = error_of(chart.series[s], g);
+      int label_px = top_px;
+      if (err > 0.0) {
+        const int mid = (left + right) / 2, cap = std::max(3, (right - left) / 5);
+        const int hi = f.py(std::min(v + err, top)), lo = f.py(std::max(v - err, 0.0));
+        cv::line(image, cv::Point(mid, hi), cv::Point(mid, lo), kBlack, 1, cv::LINE_8);
+        cv::line(image, cv::Point(mid - cap, hi), cv::Point(mid + cap, hi), kBlack, 1, cv::LINE_8);
+        cv::line(image, cv::Point(mid - cap, lo), cv::Point(mid + cap, lo), kBlack, 1, cv::LINE_8);
+        label_px = std::min(label_px, hi);
+      }
+      put_centered(image, format_tick(v), cv::Point((left + right) / 2, label_px - 10), 0.4);
     }
     put_centered(image, chart.categories[g],
                  cv::Point(static_cast<int>(f.area.x + group_w * (g + 0.5)), f.area.y + f.area.height + 18), 0.5);

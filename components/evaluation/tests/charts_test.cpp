@@ -70,3 +70,23 @@ TEST(Ply, WritesAHeaderAndOneLinePerFinitePoint) {
   EXPECT_NE(text.find("1 2 3 10 10 10\n"), std::string::npos);
   EXPECT_THROW(write_ply("/nonexistent/dir/x.ply", {}), std::runtime_error);
 }
+
+TEST(Charts, ErrorBarsSpanValuePlusMinusError) {
+  BarChart chart;
+  chart.categories = {"a"};
+  chart.series = {{"one", {2.0}, cv::Scalar(0, 0, 255), {1.0}}};
+  chart.y_max = 4.0;
+  const cv::Mat image = draw_bar_chart(chart, cv::Size(400, 300));
+  // The bar's centre column (the blackest inside the plot): black from value + error (3) down
+  // into the bar to value - error (1), 2 units of 4 over the plot's height (+ the frame's edges).
+  const int area_h = 300 - 100;
+  int black = 0;
+  for (int x = 100; x < 370; ++x) {  // inside the frame's edges at 80 and 380
+    int n = 0;
+    for (int y = 0; y < image.rows; ++y) n += image.at<cv::Vec3b>(y, x) == cv::Vec3b(0, 0, 0) ? 1 : 0;
+    black = std::max(black, n);
+  }
+  EXPECT_NEAR(black, area_h / 2, 6);
+  chart.series[0].errors = {1.0, 2.0};
+  EXPECT_THROW(draw_bar_chart(chart), std::invalid_argument);
+}

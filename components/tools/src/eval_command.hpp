@@ -11,5 +11,6 @@ void register_eval_command(CLI::App& app);
 void add_eval_imu_command(CLI::App& eval);
 void add_eval_vo_command(CLI::App& eval);
 void add_eval_estimator_command(CLI::App& eval);
+void add_eval_flight_command(CLI::App& eval);
 
 }  // namespace mav::tools

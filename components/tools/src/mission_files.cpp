@@ -39,7 +39,8 @@ YAML::Node xy(const Eigen::Vector2d& v) {
 
 }  // namespace
 
-FlightFiles write_flight_files(const MissionSpec& m, const std::string& src, const std::string& out_dir, int domain_id) {
+FlightFiles write_flight_files(const MissionSpec& m, const std::string& src, const std::string& out_dir, int domain_id,
+                               const FlightTransport& transport) {
   std::filesystem::create_directories(out_dir);
   const std::string why = "written by mav fly --mission " + m.file;
   FlightFiles f;
@@ -76,6 +77,15 @@ FlightFiles write_flight_files(const MissionSpec& m, const std::string& src, con
 
   YAML::Node deploy = load(src + "/deploy/all_in_one.yaml");
   deploy["domain"] = domain_id;
+  if (!transport.transport.empty()) deploy["transport"] = transport.transport;
+  if (!transport.link.empty()) {
+    // The emulated radio link between the vehicle side and the base station (issue: lossy link).
+    deploy["transport"] = "lossy-udp";
+    deploy["link"] = transport.link;
+    for (auto host : deploy["hosts"]) host.second.remove("transport");
+  }
+  if (!transport.qos_file.empty())
+    deploy["qos"] = std::filesystem::absolute(transport.qos_file).lexically_normal().string();
   for (auto host : deploy["hosts"]) {
     for (auto c : host.second["components"]) {
       const std::string name = c["component"].as<std::string>();

@@ -14,8 +14,16 @@ struct FlightFiles {
   std::string deploy, world, sim, sensors, planner;
 };
 
+/// How the flight's processes talk, when not the shipped deploy file's way (shared memory and
+/// config/qos/profiles.xml): empty fields keep it.
+struct FlightTransport {
+  std::string transport;  ///< shm | udp | tcp | lossy-udp (the launcher checks it)
+  std::string qos_file;   ///< Fast DDS XML profiles
+  std::string link;       ///< link emulation spec (mav_runtime/link_emulation.hpp): every host on lossy-udp
+};
+
 /// Throws std::runtime_error naming the file when one cannot be read or written.
 FlightFiles write_flight_files(const MissionSpec& mission, const std::string& source_dir, const std::string& out_dir,
-                               int domain_id);
+                               int domain_id, const FlightTransport& transport = {});
 
 }  // namespace mav::tools

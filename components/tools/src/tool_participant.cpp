@@ -4,14 +4,16 @@
 
 #include <cstdlib>
 
+#include "mav_runtime/transport.hpp"
+
 namespace mav::tools {
 
 void add_dds_flags(CLI::App& command, DdsFlags& flags) {
   if (const char* d = std::getenv("MAV_DOMAIN"); d != nullptr) flags.domain_id = std::atoi(d);
   command.add_option("--domain", flags.domain_id, "DDS domain id (env MAV_DOMAIN)")->check(CLI::Range(0, 230))
       ->capture_default_str();
-  command.add_option("--transport", flags.transport, "shm|udp|tcp on 127.0.0.1, or the XML profile's")
-      ->check(CLI::IsMember({"shm", "udp", "tcp", "profile"}))->capture_default_str();
+  command.add_option("--transport", flags.transport, "shm|udp|tcp|lossy-udp on 127.0.0.1, or the XML profile's")
+      ->check(CLI::IsMember(runtime::transport_names()))->capture_default_str();
   command.add_option("--qos", flags.qos_file, "Fast DDS XML profiles (default config/qos/profiles.xml)");
   command.add_option("--participant-profile", flags.participant_profile, "participant profile")->capture_default_str();
 }

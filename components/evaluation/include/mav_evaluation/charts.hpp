@@ -18,6 +18,9 @@ struct BarSeries {
   std::string name;
   std::vector<double> values;  ///< one per category; NaN draws no bar (and "n/a")
   cv::Scalar color_bgr = cv::Scalar(-1, -1, -1);  ///< negative: palette colour of the series index
+  /// Error bar half-lengths (e.g. one standard error of the mean), one per category, drawn as
+  /// value +- error with caps; empty: no error bars; NaN or 0: none on that bar.
+  std::vector<double> errors = {};
 };
 
 /// A horizontal dashed line, e.g. a target ("<= 0.3 m").
@@ -50,7 +53,8 @@ struct LinePlot {
   bool equal_aspect = false;  ///< one metre is as long on both axes (top-down paths)
 };
 
-/// Throws std::invalid_argument when a series' length does not match its categories / x.
+/// Throws std::invalid_argument when a series' length (or its errors') does not match its
+/// categories / x.
 cv::Mat draw_bar_chart(const BarChart& chart, cv::Size size_px = cv::Size(900, 540));
 cv::Mat draw_line_plot(const LinePlot& plot, cv::Size size_px = cv::Size(900, 540));
 

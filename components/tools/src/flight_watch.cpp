@@ -1,0 +1,207 @@
+#include "flight_watch.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+#include "mav_controlPubSubTypes.h"
+#include "mav_mappingPubSubTypes.h"
+#include "mav_perceptionPubSubTypes.h"
+#include "mav_planningPubSubTypes.h"
+#include "mav_runtime/pubsub.hpp"
+#include "mav_runtime/topics.hpp"
+#include "mav_simPubSubTypes.h"
+#include "mav_systemPubSubTypes.h"
+#include "sensor_msgsPubSubTypes.h"
+
+namespace mav::tools {
+
+namespace {
+
+const char* state_name(msg::ComponentState s) {
+  switch (s) {
+    case msg::COMPONENT_STARTING: return "starting";
+    case msg::COMPONENT_RUNNING: return "running";
+    case msg::COMPONENT_DEGRADED: return "DEGRADED";
+    case msg::COMPONENT_STOPPING: return "stopping";
+  }
+  return "?";
+}
+
+std::int64_t stamp_ns(const builtin_interfaces::msg::Time& t) {
+  return static_cast<std::int64_t>(t.sec()) * 1'000'000'000LL + static_cast<std::int64_t>(t.nanosec());
+}
+
+}  // namespace
+
+struct FlightWatch::State {
+  explicit State(FlightFramesOptions o) : frames(o) {}
+  mutable std::mutex mutex;
+  std::int64_t t_ns = -1, start_t_ns = -1;
+  bool have_pos = false;
+  Result r;
+  evaluation::SimWallMap sim_wall{10.0};
+  evaluation::PipelineLatency latency;
+  FlightFrames frames;
+};
+
+struct FlightWatch::Subscriptions {
+  runtime::Subscriber<msg::GroundTruthPubSubType> truth;
+  runtime::Subscriber<msg::CollisionEventPubSubType> contacts;
+  runtime::Subscriber<msg::InterventionEventPubSubType> interventions;
+  runtime::Subscriber<msg::HeartbeatPubSubType> health;
+  runtime::Subscriber<sensor_msgs::msg::CompressedImagePubSubType> video;
+  runtime::Subscriber<sensor_msgs::msg::ImagePubSubType> true_depth;
+  runtime::Subscriber<msg::VoPosePubSubType> vo;
+  runtime::Subscriber<msg::DepthMapPubSubType> depth;
+  runtime::Subscriber<msg::ObstacleMapPubSubType> map;
+  runtime::Subscriber<msg::TrajectoryPubSubType> plan;
+  runtime::Subscriber<msg::AttitudeCommandPubSubType> command;
+};
+
+FlightWatch::FlightWatch(runtime::Participant& participant, const std::string& vehicle, FlightFramesOptions frames)
+    : state_(std::make_unique<State>(frames)), subs_(std::make_unique<Subscriptions>()) {
+  State& s = *state_;
+  const auto topic = [&](runtime::Stream stream) { return runtime::topic_name(vehicle, stream); };
+  using evaluation::PipelineStage;
+  const auto stage = [&s](PipelineStage st, std::int64_t frame_t_ns, const runtime::ReceiveInfo& info) {
+    std::lock_guard<std::mutex> lock(s.mutex);
+    s.latency.on_stage(st, frame_t_ns, info.source_t_ns);
+  };
+
+  subs_->truth = runtime::make_subscriber<msg::GroundTruthPubSubType>(
+      participant, topic(runtime::Stream::kGroundTruth), "truth",
+      [&s](const msg::GroundTruth& g, const runtime::ReceiveInfo& info) {
+        std::lock_guard<std::mutex> lock(s.mutex);
+        const Eigen::Vector2d xy(g.pos_w_m()[0], g.pos_w_m()[1]);
+        if (s.start_t_ns < 0) {
+          s.start_t_ns = g.header().t_ns();
+          s.r.first_xy = xy;
+        }
+        s.t_ns = g.header().t_ns();
+        s.sim_wall.add(g.header().t_ns(), info.source_t_ns);
+        if (s.have_pos) {
+          const double step = (xy - s.r.last_xy).norm();
+          s.r.progress.distance_m += step;
+          if (!g.pilot_in_control()) s.r.progress.autonomous_m += step;
+        }
+        if (s.r.path.empty() || (xy - s.r.path.back()).norm() >= 0.25) s.r.path.push_back(xy);
+        s.r.last_xy = xy;
+        s.have_pos = true;
+      });
+  subs_->contacts = runtime::make_subscriber<msg::CollisionEventPubSubType>(
+      participant, topic(runtime::Stream::kCollision), "event",
+      [&s](const msg::CollisionEvent& c, const runtime::ReceiveInfo&) {
+        std::lock_guard<std::mutex> lock(s.mutex);
+        s.r.contacts.push_back({c.header().t_ns(), Eigen::Vector2d(c.pos_w_m()[0], c.pos_w_m()[1]), c.speed_mps(),
+                                s.r.progress.distance_m});
+      });
+  subs_->interventions = runtime::make_subscriber<msg::InterventionEventPubSubType>(
+      participant, topic(runtime::Stream::kIntervention), "event",
+      [&s](const msg::InterventionEvent& e, const runtime::ReceiveInfo&) {
+        std::lock_guard<std::mutex> lock(s.mutex);
+        const char* reason = e.reason() == msg::INTERVENTION_CONTACT     ? "contact"
+                             : e.reason() == msg::INTERVENTION_CLEARANCE ? "clearance"
+                                                                         : "time_to_contact";
+        s.r.interventions.push_back({e.header().t_ns(), Eigen::Vector2d(e.pos_w_m()[0], e.pos_w_m()[1]),
+                                     e.speed_mps(), reason, e.autonomous_distance_m()});
+      });
+  subs_->health = runtime::make_subscriber<msg::HeartbeatPubSubType>(
+      participant, topic(runtime::Stream::kHeartbeat), "status",
+      [&s](const msg::Heartbeat& hb, const runtime::ReceiveInfo&) {
+        std::lock_guard<std::mutex> lock(s.mutex);
+        if (hb.state() == msg::COMPONENT_STOPPING) return;  // the flight's end, not its health
+        ComponentHealth& h = s.r.health[hb.component_name()];
+        h.state = state_name(hb.state());
+        h.cpu_percent = hb.cpu_percent();
+        if (hb.state() == msg::COMPONENT_RUNNING || hb.state() == msg::COMPONENT_DEGRADED) {
+          h.cpu_sum += hb.cpu_percent();
+          h.cpu_max = std::max<double>(h.cpu_max, hb.cpu_percent());
+          ++h.beats;
+        }
+        h.peak_rss_bytes = std::max(h.peak_rss_bytes, hb.rss_bytes());
+        h.detail = hb.detail();
+        for (const msg::Counter& c : hb.counters()) h.counters[c.name()] = c.value();
+      });
+
+  // The pipeline, frame by frame. Every camera frame must be seen for the drop count: a deep
+  // best-effort reader (sensor_record) on the video, the others small or at most 15 Hz.
+  subs_->video = runtime::make_subscriber<sensor_msgs::msg::CompressedImagePubSubType>(
+      participant, topic(runtime::Stream::kFrontCompressed), "sensor_record",
+      [&s](const sensor_msgs::msg::CompressedImage& m, const runtime::ReceiveInfo& info) {
+        const std::int64_t t = stamp_ns(m.header().stamp());
+        std::lock_guard<std::mutex> lock(s.mutex);
+        const std::optional<std::int64_t> capture = s.sim_wall.wall_at(t);
+        if (!capture) return;  // before the first truth: no capture time
+        s.latency.on_capture(t, *capture);
+        s.latency.on_stage(evaluation::PipelineStage::kCamera, t, info.source_t_ns);
+        s.frames.on_jpeg(t, m.data());
+      });
+  subs_->true_depth = runtime::make_subscriber<sensor_msgs::msg::ImagePubSubType>(
+      participant, topic(runtime::Stream::kTrueDepth), "sensor",
+      [&s](const sensor_msgs::msg::Image& m, const runtime::ReceiveInfo&) {
+        if (m.encoding() != "32FC1" || m.data().size() != static_cast<std::size_t>(m.width()) * m.height() * 4) return;
+        std::lock_guard<std::mutex> lock(s.mutex);
+        if (s.frames.done()) return;
+        cv::Mat depth(static_cast<int>(m.height()), static_cast<int>(m.width()), CV_32FC1);
+        std::memcpy(depth.data, m.data().data(), m.data().size());
+        s.frames.on_true_depth(stamp_ns(m.header().stamp()), depth);
+      });
+  subs_->vo = runtime::make_subscriber<msg::VoPosePubSubType>(
+      participant, topic(runtime::Stream::kVoPose), "sensor_record",
+      [stage](const msg::VoPose& m, const runtime::ReceiveInfo& info) {
+        stage(PipelineStage::kVo, m.header().t_ns(), info);
+      });
+  subs_->depth = runtime::make_subscriber<msg::DepthMapPubSubType>(
+      participant, topic(runtime::Stream::kDepthMap), "bulk",  // 2.4 MB: best effort loses fragments
+      [&s](const msg::DepthMap& m, const runtime::ReceiveInfo& info) {
+        std::lock_guard<std::mutex> lock(s.mutex);
+        s.latency.on_stage(PipelineStage::kDepth, m.header().t_ns(), info.source_t_ns);
+        if (m.inv_depth_per_m().size() == static_cast<std::size_t>(m.width()) * m.height())
+          s.frames.on_depth_map(m.keyframe_t_ns(), static_cast<int>(m.width()), static_cast<int>(m.height()),
+                                m.inv_depth_per_m().data());
+      });
+  subs_->map = runtime::make_subscriber<msg::ObstacleMapPubSubType>(
+      participant, topic(runtime::Stream::kObstacleMap), "sensor_record",
+      [stage](const msg::ObstacleMap& m, const runtime::ReceiveInfo& info) {
+        stage(PipelineStage::kMap, m.header().t_ns(), info);
+      });
+  subs_->plan = runtime::make_subscriber<msg::TrajectoryPubSubType>(
+      participant, topic(runtime::Stream::kTrajectory), "sensor_record",
+      [stage](const msg::Trajectory& m, const runtime::ReceiveInfo& info) {
+        if (m.perception_t_ns() > 0) stage(PipelineStage::kPlan, m.perception_t_ns(), info);
+      });
+  subs_->command = runtime::make_subscriber<msg::AttitudeCommandPubSubType>(
+      participant, topic(runtime::Stream::kAttitudeCommand), "sensor_record",
+      [stage](const msg::AttitudeCommand& m, const runtime::ReceiveInfo& info) {
+        if (m.trajectory_perception_t_ns() > 0) stage(PipelineStage::kCommand, m.trajectory_perception_t_ns(), info);
+      });
+}
+
+FlightWatch::~FlightWatch() = default;
+
+FlightProgress FlightWatch::progress() const {
+  std::lock_guard<std::mutex> lock(state_->mutex);
+  FlightProgress p = state_->r.progress;
+  p.sim_s = state_->start_t_ns < 0 ? 0.0 : 1e-9 * static_cast<double>(state_->t_ns - state_->start_t_ns);
+  p.interventions = state_->r.interventions.size();
+  p.contacts = state_->r.contacts.size();
+  p.have_truth = state_->start_t_ns >= 0;
+  return p;
+}
+
+FlightWatch::Result FlightWatch::finish() {
+  const FlightProgress p = progress();
+  subs_.reset();  // no callback runs after this
+  State& s = *state_;
+  Result r = std::move(s.r);
+  r.progress = p;
+  r.pipeline = s.latency.figures(1.0);
+  r.realtime_factor = s.sim_wall.realtime_factor();
+  r.frames = s.frames.frames();
+  return r;
+}
+
+}  // namespace mav::tools

@@ -1,0 +1,40 @@
+#pragma once
+// One flight of the whole system (`mav fly --mission`), callable by the campaign
+// (`mav eval flight --campaign`) as well as from the command line.
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace mav::tools {
+
+struct MissionFlightRequest {
+  std::string mission;                 ///< config/missions/*.yaml
+  std::optional<int> seed;             ///< replaces the mission's
+  std::string mode;                    ///< empty: the mission's
+  std::optional<double> speed_mps, distance_m;
+  std::string out;                     ///< empty: /tmp/mav_flight_<pid>
+  int domain = -1;                     ///< -1: derived from the process id
+  std::string transport;               ///< empty: the deploy file's (shared memory)
+  std::string qos_file;                ///< empty: config/qos/profiles.xml
+  std::string link;                    ///< link emulation spec; empty: none
+  bool progress = true;                ///< a progress line every 5 s on stderr
+  bool handle_signals = true;          ///< Ctrl-C stops the flight (and writes what was flown)
+};
+
+struct MissionFlightOutcome {
+  int exit_code = 0;                   ///< 0: the mission ended as planned and every component cleanly
+  nlohmann::ordered_json summary;      ///< the content of summary.json
+  std::string out_dir;
+};
+
+/// Flies it: writes the flight's files into the output folder, runs every host under the
+/// launcher's supervisor, watches over DDS, stops at the distance or time limit, and writes
+/// summary.json, topdown.png, the example frames and report.html. Throws config::ConfigError
+/// for a bad mission file.
+MissionFlightOutcome fly_mission(const MissionFlightRequest& request);
+
+/// The one-screen summary of a flight for people.
+void print_flight_summary(const nlohmann::ordered_json& summary, const std::string& out_dir);
+
+}  // namespace mav::tools
