@@ -269,7 +269,17 @@ class MapperComponent final : public runtime::Component {
 
   /// The camera pose of a depth map, or a reason it cannot be placed.
   std::optional<Eigen::Isometry3d> place(const PendingDepth& d, std::string& why) {
-    const auto T_world_body = poses_.at(d.pose_t_ns, seconds_to_ns(options_.pose_tolerance_s));
+    // The VO refines one keyframe's depth for as long as the vehicle gives it no reason for a new
+    // one — a hovering vehicle, for minutes. Its pose is looked up once, while the history still
+    // holds it, and kept: otherwise every depth map of a keyframe older than the history is
+    // dropped, the planner gets no map and the vehicle holds forever (seen in a flight).
+    std::optional<Eigen::Isometry3d> T_world_body;
+    if (keyframe_pose_ && keyframe_pose_->first == d.pose_t_ns) {
+      T_world_body = keyframe_pose_->second;
+    } else {
+      T_world_body = poses_.at(d.pose_t_ns, seconds_to_ns(options_.pose_tolerance_s));
+      if (T_world_body) keyframe_pose_ = std::pair{d.pose_t_ns, *T_world_body};
+    }
     if (!T_world_body) {
       why = "no vehicle pose at its stamp";
       return std::nullopt;
@@ -414,6 +424,7 @@ class MapperComponent final : public runtime::Component {
   std::condition_variable cv_;
   std::optional<PendingDepth> pending_;
   geometry::PoseHistory poses_{4096};        // ~20 s of the 200 Hz state stream
+  std::optional<std::pair<std::int64_t, Eigen::Isometry3d>> keyframe_pose_;  // (stamp, body pose) of the last keyframe placed
   geometry::PoseHistory truth_poses_{4096};  // truth input: ~20 s of the 200 Hz ground truth
   bool have_camera_ = false;
   int camera_width_ = 0, camera_height_ = 0;

@@ -144,9 +144,10 @@ class SimComponent final : public runtime::Component {
       m.header().frame_id("world");
       copy3(m.pos_w_m(), e.pos_w_m);
       m.speed_mps(e.speed_mps);
-      m.reason(e.reason == InterventionReason::kContact         ? msg::INTERVENTION_CONTACT
-               : e.reason == InterventionReason::kClearance     ? msg::INTERVENTION_CLEARANCE
-                                                                : msg::INTERVENTION_TIME_TO_CONTACT);
+      m.reason(e.reason == InterventionReason::kContact     ? msg::INTERVENTION_CONTACT
+               : e.reason == InterventionReason::kClearance ? msg::INTERVENTION_CLEARANCE
+               : e.reason == InterventionReason::kStuck     ? msg::INTERVENTION_STUCK
+                                                            : msg::INTERVENTION_TIME_TO_CONTACT);
       m.obstacle_id(e.obstacle_id);
       m.autonomous_distance_m(e.autonomous_distance_m);
       m.total_autonomous_distance_m(total_autonomous_m);

@@ -35,6 +35,8 @@ void SafetyPilotOptions::validate() const {
   detail::check_above(kOptionsName, "settle_speed_mps", settle_speed_mps, 0.0, 5.0);
   detail::check_above(kOptionsName, "max_takeover_s", max_takeover_s, 0.0, 600.0);
   detail::check_in(kOptionsName, "cooldown_s", cooldown_s, 0.0, 60.0);
+  detail::check_in(kOptionsName, "stuck_after_s", stuck_after_s, 0.0, 3600.0);
+  detail::check_above(kOptionsName, "stuck_radius_m", stuck_radius_m, 0.0, 100.0);
   detail::check_above(kOptionsName, "position_gain_per_s2", position_gain_per_s2, 0.0, 50.0);
   detail::check_above(kOptionsName, "velocity_gain_per_s", velocity_gain_per_s, 0.0, 50.0);
   detail::check_above(kOptionsName, "max_tilt_rad", max_tilt_rad, 0.0, 1.4);
@@ -48,7 +50,7 @@ SafetyPilotOptions SafetyPilotOptions::from_config(const config::Node& node) {
   node.reject_unknown_keys({"enabled", "time_to_contact_s", "prediction_step_s", "min_clearance_m", "back_off_m",
                             "min_height_agl_m", "settle_position_m", "settle_speed_mps", "max_takeover_s",
                             "cooldown_s", "position_gain_per_s2", "velocity_gain_per_s", "max_tilt_rad",
-                            "climb_gain_per_s", "max_climb_rate_mps"});
+                            "climb_gain_per_s", "max_climb_rate_mps", "stuck_after_s", "stuck_radius_m"});
   o.enabled = node.get_bool("enabled", o.enabled);
   // Ranges as in validate(); its open lower ends are enforced by validate_at below.
   o.time_to_contact_s = node.get_double("time_to_contact_s", o.time_to_contact_s, {0.0, 10.0});
@@ -60,6 +62,8 @@ SafetyPilotOptions SafetyPilotOptions::from_config(const config::Node& node) {
   o.settle_speed_mps = node.get_double("settle_speed_mps", o.settle_speed_mps, {0.0, 5.0});
   o.max_takeover_s = node.get_double("max_takeover_s", o.max_takeover_s, {0.0, 600.0});
   o.cooldown_s = node.get_double("cooldown_s", o.cooldown_s, {0.0, 60.0});
+  o.stuck_after_s = node.get_double("stuck_after_s", o.stuck_after_s, {0.0, 3600.0});
+  o.stuck_radius_m = node.get_double("stuck_radius_m", o.stuck_radius_m, {0.0, 100.0});
   o.position_gain_per_s2 = node.get_double("position_gain_per_s2", o.position_gain_per_s2, {0.0, 50.0});
   o.velocity_gain_per_s = node.get_double("velocity_gain_per_s", o.velocity_gain_per_s, {0.0, 50.0});
   o.max_tilt_rad = node.get_double("max_tilt_rad", o.max_tilt_rad, {0.0, 1.4});
@@ -74,6 +78,7 @@ std::string to_string(InterventionReason reason) {
     case InterventionReason::kTimeToContact: return "time to contact";
     case InterventionReason::kClearance: return "clearance";
     case InterventionReason::kContact: return "contact";
+    case InterventionReason::kStuck: return "stuck";
   }
   return "unknown reason";
 }
@@ -119,6 +124,11 @@ std::optional<AttitudeSetpoint> SafetyPilot::update(const TruthSample& truth, co
   if (last_xy_m_ && !in_control_) autonomous_distance_m_ += (xy - *last_xy_m_).norm();
   last_xy_m_ = xy;
   if (!options_.enabled) return std::nullopt;
+  if (!anchor_xy_m_ || (xy - *anchor_xy_m_).norm() >= options_.stuck_radius_m) {
+    previous_anchor_xy_m_ = anchor_xy_m_;
+    anchor_xy_m_ = xy;
+    anchor_t_ns_ = truth.t_ns;
+  }
 
   if (in_control_) {
     const bool settled = (truth.p_world_m - target_world_m_).norm() <= options_.settle_position_m &&
@@ -128,6 +138,7 @@ std::optional<AttitudeSetpoint> SafetyPilot::update(const TruthSample& truth, co
       if (!settled) ++timed_out_handbacks_;
       in_control_ = false;
       handback_t_ns_ = truth.t_ns;
+      anchor_t_ns_ = truth.t_ns;  // the flight software gets stuck_after_s again from here
       setpoint_ = AttitudeSetpoint::level_hover();
       return std::nullopt;
     }
@@ -160,6 +171,8 @@ std::optional<std::pair<InterventionReason, std::uint32_t>> SafetyPilot::trigger
     const Eigen::Vector3d towards = nearest.closest_point_world_m - truth.p_world_m;
     if (truth.v_world_mps.dot(towards) > 0.0) return std::pair{InterventionReason::kClearance, nearest.obstacle_id};
   }
+  if (options_.stuck_after_s > 0.0 && seconds(truth.t_ns - anchor_t_ns_) >= options_.stuck_after_s)
+    return std::pair{InterventionReason::kStuck, nearest.obstacle_id};
   return std::nullopt;
 }
 
@@ -176,8 +189,10 @@ void SafetyPilot::take_over(const TruthSample& truth, const world::Forest& fores
   distance_at_last_event_m_ = autonomous_distance_m_;
 
   // Back along the way the vehicle came (known free), or straight away from the surface when
-  // it was not moving horizontally (drifted against a trunk, sitting on the ground).
+  // it was not moving horizontally (drifted against a trunk, sitting on the ground). Stuck:
+  // toward where it was before it stopped.
   Eigen::Vector2d back = -truth.v_world_mps.head<2>();
+  if (reason == InterventionReason::kStuck && previous_anchor_xy_m_) back = *previous_anchor_xy_m_ - truth.p_world_m.head<2>();
   if (back.norm() < kMinApproachSpeedMps) {
     const world::ObstacleDistance nearest = forest.nearest_obstacle(truth.p_world_m, vehicle_radius_m_);
     back = (truth.p_world_m - nearest.closest_point_world_m).head<2>();
@@ -190,6 +205,8 @@ void SafetyPilot::take_over(const TruthSample& truth, const world::Forest& fores
   hold_yaw_rad_ = yaw_of(truth.q_world_body);
   takeover_t_ns_ = truth.t_ns;
   in_control_ = true;
+  anchor_xy_m_.reset();  // the back-off is no progress of the flight software's
+  previous_anchor_xy_m_.reset();
 }
 
 AttitudeSetpoint SafetyPilot::control(const TruthSample& truth) const {

@@ -119,6 +119,34 @@ TEST(SafetyPilot, TriggersOnHandMadeTruths) {
   EXPECT_EQ(off.interventions(), 0u);
 }
 
+TEST(SafetyPilot, AVehicleThatHoversWithoutProgressIsHelpedBackTheWayItCame) {
+  const world::Forest forest = one_tree_forest(50.0, 20.0);  // far away: only the stuck trigger
+  sim::SafetyPilotOptions o;
+  o.enabled = true;
+  o.stuck_after_s = 10.0;
+  o.stuck_radius_m = 1.0;
+  sim::SafetyPilot pilot(o, 0.25);
+  const std::int64_t s_ns = 1'000'000'000;
+  // Flies 5 m along +x in 5 s, then hovers at x = 5 with a little drift.
+  std::int64_t t = 0;
+  for (; t <= 5 * s_ns; t += s_ns / 10) EXPECT_FALSE(pilot.update(truth_at({1e-9 * t, 0, 1.5}, {1, 0, 0}, t), forest));
+  for (; t < 14 * s_ns; t += s_ns / 10)
+    EXPECT_FALSE(pilot.update(truth_at({5.0 + 0.1 * std::sin(1e-9 * t), 0, 1.5}, {0, 0, 0}, t), forest)) << t;
+  // The last anchor was set when it passed x = 5 (t = 5 s): stuck from t = 15 s.
+  for (; t < 15 * s_ns; t += s_ns / 10) pilot.update(truth_at({5.0, 0, 1.5}, {0, 0, 0}, t), forest);
+  ASSERT_TRUE(pilot.update(truth_at({5.0, 0, 1.5}, {0, 0, 0}, t), forest));
+  EXPECT_EQ(pilot.events().back().reason, sim::InterventionReason::kStuck);
+  EXPECT_EQ(sim::to_string(sim::InterventionReason::kStuck), "stuck");
+  // Back toward where it was before it stopped (x = 4), 1 m.
+  EXPECT_NEAR(pilot.target_world_m().x(), 4.0, 1e-6);
+  EXPECT_NEAR(pilot.target_world_m().y(), 0.0, 1e-6);
+  // Off by default.
+  sim::SafetyPilotOptions d;
+  d.enabled = true;
+  sim::SafetyPilot never(d, 0.25);
+  for (std::int64_t u = 0; u < 100 * s_ns; u += s_ns) EXPECT_FALSE(never.update(truth_at({0, 0, 1.5}, {0, 0, 0}, u), forest));
+}
+
 TEST(SafetyPilot, BackOffTargetAndSetpoint) {
   const world::Forest forest = one_tree_forest(5.0, 0.0);
   sim::SafetyPilotOptions o;

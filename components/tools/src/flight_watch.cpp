@@ -104,6 +104,7 @@ FlightWatch::FlightWatch(runtime::Participant& participant, const std::string& v
         std::lock_guard<std::mutex> lock(s.mutex);
         const char* reason = e.reason() == msg::INTERVENTION_CONTACT     ? "contact"
                              : e.reason() == msg::INTERVENTION_CLEARANCE ? "clearance"
+                             : e.reason() == msg::INTERVENTION_STUCK     ? "stuck"
                                                                          : "time_to_contact";
         s.r.interventions.push_back({e.header().t_ns(), Eigen::Vector2d(e.pos_w_m()[0], e.pos_w_m()[1]),
                                      e.speed_mps(), reason, e.autonomous_distance_m()});

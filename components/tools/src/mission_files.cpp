@@ -62,6 +62,9 @@ FlightFiles write_flight_files(const MissionSpec& m, const std::string& src, con
   }
   // The safety pilot (part of the simulator, never of the flight software) counts interventions.
   sim["simulation"]["safety_pilot"]["enabled"] = true;
+  // A vehicle that hovers for 15 s without getting anywhere (in front of an obstacle it will not
+  // pass) is helped on by the pilot too, and that counts as an intervention.
+  sim["simulation"]["safety_pilot"]["stuck_after_s"] = 15.0;
   f.sim = save(sim, out_dir + "/sim.yaml", why);
 
   YAML::Node sensors = load(src + "/config/sensors/sim.yaml");

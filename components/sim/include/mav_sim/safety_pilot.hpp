@@ -14,7 +14,12 @@
 //   - time to contact: the sphere, moved along the straight line of the current velocity,
 //     would touch a trunk or the ground within time_to_contact_s (predict_contact());
 //   - clearance: the gap between the sphere and the nearest surface is below min_clearance_m
-//     while the vehicle moves towards it.
+//     while the vehicle moves towards it;
+//   - stuck (stuck_after_s > 0): the vehicle has not moved stuck_radius_m horizontally for
+//     stuck_after_s — hovering in front of an obstacle, real or not, that the flight software
+//     will not pass. A pilot would not wait forever either: it backs off along the way it came
+//     (toward where it was before it stopped), which also gives the camera the parallax that
+//     a hovering monocular VO cannot get by itself, and hands back.
 // The last two wait cooldown_s after a hand-back, so that one incident is not counted twice
 // while the flight software takes the vehicle back from rest.
 //
@@ -68,6 +73,10 @@ struct SafetyPilotOptions {
   double max_takeover_s = 10.0;
   /// After a hand-back, the time-to-contact and clearance triggers wait this long, s.
   double cooldown_s = 0.5;
+  /// Take over when the vehicle has stayed within stuck_radius_m (horizontal) for this long, s;
+  /// 0: never (the default; missions turn it on). The clock restarts at every hand-back.
+  double stuck_after_s = 0.0;
+  double stuck_radius_m = 1.0;
   /// PD law a_xy = kp (p_target - p) - kd v, horizontal, world frame: kp in 1/s^2...
   double position_gain_per_s2 = 2.0;
   /// ...and kd in 1/s (with kp = 2: natural frequency 1.4 rad/s, damping 0.9, plus the drag).
@@ -89,6 +98,7 @@ enum class InterventionReason : std::uint8_t {
   kTimeToContact,  ///< predicted contact within time_to_contact_s
   kClearance,      ///< closing on a surface nearer than min_clearance_m
   kContact,        ///< already touching
+  kStuck,          ///< no progress for stuck_after_s
 };
 std::string to_string(InterventionReason reason);
 
@@ -161,6 +171,10 @@ class SafetyPilot {
   double autonomous_distance_m_ = 0.0;
   double distance_at_last_event_m_ = 0.0;
   std::optional<Eigen::Vector2d> last_xy_m_;
+  // Stuck detection: where the vehicle was when it last moved stuck_radius_m, and when; and the
+  // anchor before it (where it came from: the back-off direction of a stuck takeover).
+  std::optional<Eigen::Vector2d> anchor_xy_m_, previous_anchor_xy_m_;
+  std::int64_t anchor_t_ns_ = 0;
   std::int64_t takeover_t_ns_ = 0;
   std::optional<std::int64_t> handback_t_ns_;
   Eigen::Vector3d target_world_m_ = Eigen::Vector3d::Zero();
