@@ -19,4 +19,7 @@ planner:
   weight_smoothness_per_m: 0.3
   max_collision_probability: 0.5
   speed_mps: 1.5
+  field_of_view_half_rad: 0.6  # the front camera sees +-38.7 deg (640 px, fx 400): only seen space is free
+  seen_radius_m: 1.0
+  weight_collision: 0.0        # 0: lowest P_collision first, cost among equals (the paper); > 0: P as a cost
   grid: {half_extent_m: 6.0, clearance_cap_m: 1.0, max_cell_m: 0.1}

@@ -7,8 +7,8 @@
 //
 // Pose: the position and heading come from the vehicle's own state estimate (the frame the
 // controller flies in: receding horizon needs a consistent relative pose, Sec. V-B), the tilt
-// from the VO's keyframe rotation (the state carries no roll/pitch; at the seed's speeds they are
-// a few degrees, and the VO's are gravity-referenced by its level start) — or, for the oracle's
+// from the state estimator's gravity-referenced attitude (quat_w_b; the VO keyframe's rotation
+// only for a state without one — it drifts in roll and pitch) — or, for the oracle's
 // true depth, from the ground truth.
 //
 // Threads: DDS callbacks only copy inputs; one worker integrates the newest depth map (a map
@@ -183,7 +183,16 @@ class MapperComponent final : public runtime::Component {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.linear() = Eigen::AngleAxisd(m.yaw_rad(), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     T.translation() = Eigen::Vector3d(m.pos_w_m()[0], m.pos_w_m()[1], m.pos_w_m()[2]);
+    const auto& q = m.quat_w_b();
+    const Eigen::Quaterniond q_w_b(q[3], q[0], q[1], q[2]);
+    const bool has_attitude = std::abs(q_w_b.norm() - 1.0) < 1e-3;
+    if (has_attitude) {
+      // The estimator's gravity-referenced tilt with the state's own heading.
+      const Eigen::Matrix3d R = q_w_b.normalized().toRotationMatrix();
+      T.linear() = Eigen::AngleAxisd(m.yaw_rad() - yaw_of(R), Eigen::Vector3d::UnitZ()).toRotationMatrix() * R;
+    }
     std::lock_guard<std::mutex> lock(mutex_);
+    state_has_attitude_ = has_attitude;
     // The estimator publishes camera-rate and IMU-rate states; equal stamps are the same state.
     if (poses_.newest_t_ns() && m.header().t_ns() <= *poses_.newest_t_ns()) return;
     if (poses_.add(m.header().t_ns(), T) != geometry::PoseSampleStatus::kAccepted) ++states_refused_;
@@ -283,6 +292,13 @@ class MapperComponent final : public runtime::Component {
     if (!T_world_body) {
       why = "no vehicle pose at its stamp";
       return std::nullopt;
+    }
+    if (options_.input != "truth" && state_has_attitude_) {
+      // Position, heading and tilt all from the state estimate: the VO's own rotation has no
+      // gravity reference and drifts in roll and pitch over a long flight; a few degrees of
+      // roll raise the ground on one side into the planner's height band, and the vehicle
+      // turned away from that phantom wall again and again (loops, 90-degree detours).
+      return *T_world_body * options_.T_body_cam;
     }
     Eigen::Matrix3d R_ref_body = d.R_ref_body;
     if (options_.input == "truth") {
@@ -424,7 +440,8 @@ class MapperComponent final : public runtime::Component {
   std::condition_variable cv_;
   std::optional<PendingDepth> pending_;
   geometry::PoseHistory poses_{4096};        // ~20 s of the 200 Hz state stream
-  std::optional<std::pair<std::int64_t, Eigen::Isometry3d>> keyframe_pose_;  // (stamp, body pose) of the last keyframe placed
+  std::optional<std::pair<std::int64_t, Eigen::Isometry3d>> keyframe_pose_;
+  bool state_has_attitude_ = false;  // the state estimator publishes its attitude (quat_w_b)  // (stamp, body pose) of the last keyframe placed
   geometry::PoseHistory truth_poses_{4096};  // truth input: ~20 s of the 200 Hz ground truth
   bool have_camera_ = false;
   int camera_width_ = 0, camera_height_ = 0;

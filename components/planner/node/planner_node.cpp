@@ -174,6 +174,7 @@ class PlannerComponent final : public runtime::Component {
                           : state->yaw_rad;
     req.goal_w_m = Eigen::Vector3d(options_.goal_w_m.x(), options_.goal_w_m.y(), options_.height_w_m);
     req.previous_index = previous_index_;
+    req.view_yaw_rad = state->yaw_rad;  // the camera looks along the body's heading
 
     const std::int64_t now = ctx_.clock.now_ns();
     msg::Trajectory t;

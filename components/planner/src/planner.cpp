@@ -85,6 +85,9 @@ void PlannerOptions::validate() const {
   config::check_in_range(kOptionsName, "weight_smoothness_per_m", weight_smoothness_per_m, {0.0, 1e6});
   config::check_in_range(kOptionsName, "max_collision_probability", max_collision_probability, {0.0, 1.0});
   config::check_in_range(kOptionsName, "speed_mps", speed_mps, {0.0, 20.0}, true);
+  config::check_in_range(kOptionsName, "field_of_view_half_rad", field_of_view_half_rad, {0.0, 3.15});
+  config::check_in_range(kOptionsName, "seen_radius_m", seen_radius_m, {0.0, 100.0});
+  config::check_in_range(kOptionsName, "weight_collision", weight_collision, {0.0, 1e6});
   grid.validate();
   if (grid.clearance_cap_m < vehicle_radius_m + safety_margin_m) {
     throw config::ConfigError(kOptionsName, "grid.clearance_cap_m",
@@ -98,7 +101,8 @@ PlannerOptions PlannerOptions::from_config(const config::Node& n) {
   if (n.is_null()) return o;
   n.reject_unknown_keys({"vehicle_radius_m", "safety_margin_m", "collision_horizon_m", "weight_proximity",
                          "weight_goal_per_m", "weight_heading_per_rad", "weight_smoothness_per_m",
-                         "max_collision_probability", "hypotheses", "speed_mps", "grid"});
+                         "max_collision_probability", "hypotheses", "speed_mps", "grid", "field_of_view_half_rad",
+                         "seen_radius_m", "weight_collision"});
   o.vehicle_radius_m = n.get_double("vehicle_radius_m", o.vehicle_radius_m, {1e-6, 5.0});
   o.safety_margin_m = n.get_double("safety_margin_m", o.safety_margin_m, {0.0, 5.0});
   o.collision_horizon_m = n.get_double("collision_horizon_m", o.collision_horizon_m, {1e-6, 100.0});
@@ -110,6 +114,9 @@ PlannerOptions PlannerOptions::from_config(const config::Node& n) {
   o.hypotheses = n.get_enum("hypotheses", "multi", {"multi", "single"}) == "multi" ? HypothesisUse::kMulti
                                                                                    : HypothesisUse::kSingle;
   o.speed_mps = n.get_double("speed_mps", o.speed_mps, {1e-6, 20.0});
+  o.field_of_view_half_rad = n.get_double("field_of_view_half_rad", o.field_of_view_half_rad, {0.0, 3.15});
+  o.seen_radius_m = n.get_double("seen_radius_m", o.seen_radius_m, {0.0, 100.0});
+  o.weight_collision = n.get_double("weight_collision", o.weight_collision, {0.0, 1e6});
   o.grid = CollisionGridOptions::from_config(n.child("grid", false));
   o.validate();
   return o;
@@ -135,13 +142,19 @@ PlanResult plan(const TrajectoryLibrary& lib, const PlanRequest& req, const std:
   const Eigen::Vector2d p0 = req.pos_w_m.head<2>(), goal = req.goal_w_m.head<2>();
   std::vector<Eigen::Vector2d> xy_w;
   std::vector<int> collide_count(n, 0);
+  const double view_yaw = std::isfinite(req.view_yaw_rad) ? req.view_yaw_rad : req.heading_rad;
 
   for (int j = 0; j < n; ++j) {
     const LibraryTrajectory& t = lib.trajectories[j];
     xy_w.clear();
+    bool unseen = false;
     for (const TrajectorySample& q : t.samples) {
       if (q.s_m > 0.0 && q.s_m <= o.collision_horizon_m + 1e-9) {
         xy_w.emplace_back(p0.x() + c * q.x_m - s * q.y_m, p0.y() + s * q.x_m + c * q.y_m);
+        if (o.field_of_view_half_rad > 0.0 && std::hypot(q.x_m, q.y_m) > o.seen_radius_m) {
+          const double bearing = req.heading_rad + std::atan2(q.y_m, q.x_m) - view_yaw;
+          unseen = unseen || std::abs(wrap_angle_rad(bearing)) > o.field_of_view_half_rad;
+        }
       }
     }
     double proximity = 0.0;
@@ -159,6 +172,10 @@ PlanResult plan(const TrajectoryLibrary& lib, const PlanRequest& req, const std:
       res.min_clearance_m[j][h] = min_c;
       collide_count[j] += hit ? 1 : 0;
       if (!xy_w.empty()) proximity += intrusion / static_cast<double>(xy_w.size());
+    }
+    if (unseen) {  // not known to be free in any hypothesis
+      collide_count[j] = used;
+      for (int h = 0; h < used; ++h) res.collides[j][h] = true;
     }
     res.collision_probability[j] = static_cast<double>(collide_count[j]) / used;
 
@@ -183,6 +200,13 @@ PlanResult plan(const TrajectoryLibrary& lib, const PlanRequest& req, const std:
     if (collide_count[j] < collide_count[best] ||
         (collide_count[j] == collide_count[best] && res.costs[j].total() < res.costs[best].total())) {
       best = j;
+    }
+  }
+  if (o.weight_collision > 0.0 && res.collision_probability[best] <= o.max_collision_probability + 1e-12) {
+    // Among the flyable ones, collision probability as a (heavy) cost rather than a ranking.
+    const auto score = [&](int j) { return o.weight_collision * res.collision_probability[j] + res.costs[j].total(); };
+    for (int j = 0; j < n; ++j) {
+      if (res.collision_probability[j] <= o.max_collision_probability + 1e-12 && score(j) < score(best)) best = j;
     }
   }
   res.safe = res.collision_probability[best] <= o.max_collision_probability + 1e-12;

@@ -160,6 +160,58 @@ TEST_F(PlannerTest, WorldFrameOutput) {
   EXPECT_GT(t.samples.back().yaw_rad, 0.0);  // the goal is to the left of the heading
 }
 
+TEST_F(PlannerTest, OnlySpaceTheCameraHasSeenIsFree) {
+  // Goal 90 deg to the left, no obstacle anywhere: without a field of view the sharpest left
+  // turn wins; with +-0.6 rad every sample beyond 1 m stays inside the view, and a trajectory
+  // leaving it counts as colliding in all three hypotheses.
+  PlanRequest r = ahead();
+  r.goal_w_m = {0.0, 30.0, 1.5};
+  const PlanResult free_turn = plan_from_points(*lib_, r, {{}, {}, {}}, kRes, options_);
+  ASSERT_TRUE(free_turn.safe);
+  const auto max_bearing = [&](int index) {
+    double m = 0.0;
+    for (const TrajectorySample& q : lib_->trajectories[index].samples)
+      if (std::hypot(q.x_m, q.y_m) > 1.0) m = std::max(m, std::abs(std::atan2(q.y_m, q.x_m)));
+    return m;
+  };
+  EXPECT_GT(max_bearing(free_turn.library_index), 0.6);
+  PlannerOptions o = options_;
+  o.field_of_view_half_rad = 0.6;
+  const PlanResult seen = plan_from_points(*lib_, r, {{}, {}, {}}, kRes, o);
+  ASSERT_TRUE(seen.safe);
+  EXPECT_LE(max_bearing(seen.library_index), 0.6);
+  EXPECT_GT(lib_->trajectories[seen.library_index].samples.back().y_m, 0.5);  // still turns toward the goal
+  EXPECT_EQ(seen.collision_probability[free_turn.library_index], 1.0);
+  // The view follows the yaw, not the library's heading: looking left, the left turn is seen.
+  r.view_yaw_rad = 1.0;
+  const PlanResult looking_left = plan_from_points(*lib_, r, {{}, {}, {}}, kRes, o);
+  EXPECT_EQ(looking_left.collision_probability[0], 1.0);  // straight ahead is outside that view
+}
+
+TEST_F(PlannerTest, WeightedCollisionTradesANearMapGrazeAgainstTheGoal) {
+  // A trunk on the straight path in the near map only (P = 1/3 for the straight line): the
+  // literal rule swerves around it; weighted, the straight line wins when the swerve costs more
+  // than weight_collision / 3, and the swerve wins again when the weight is high.
+  const auto trunk = column(3.0, 0.0);
+  const PlanResult literal = plan_from_points(*lib_, ahead(), {{}, trunk, {}}, kRes, options_);
+  ASSERT_TRUE(literal.safe);
+  EXPECT_EQ(literal.collision_probability[literal.library_index], 0.0);
+  EXPECT_NEAR(literal.collision_probability[0], 1.0 / 3.0, 1e-12);
+  PlannerOptions cheap = options_;
+  cheap.weight_collision = 0.03;  // a graze costs 0.01: less than any swerve's cost
+  const PlanResult weighted = plan_from_points(*lib_, ahead(), {{}, trunk, {}}, kRes, cheap);
+  ASSERT_TRUE(weighted.safe);
+  EXPECT_EQ(weighted.library_index, 0);
+  PlannerOptions heavy = options_;
+  heavy.weight_collision = 1000.0;
+  const PlanResult hedged = plan_from_points(*lib_, ahead(), {{}, trunk, {}}, kRes, heavy);
+  EXPECT_EQ(hedged.library_index, literal.library_index);
+  // Never above max_collision_probability: blocked in two maps stays blocked.
+  const PlanResult two = plan_from_points(*lib_, ahead(), {trunk, trunk, {}}, kRes, cheap);
+  ASSERT_TRUE(two.safe);
+  EXPECT_LE(two.collision_probability[two.library_index], 0.5);
+}
+
 TEST_F(PlannerTest, SmoothnessPrefersThePreviousChoice) {
   // Goal dead ahead but the straight line blocked: left and right swerves mirror each other;
   // the previous choice breaks the tie towards its own side.

@@ -39,6 +39,8 @@ msg::VehicleState to_msg(const VehicleStateEstimate& s, const std::string& vehic
   m.covariance(s.covariance_row_major());
   m.source(s.source == StateSource::kCameraUpdate ? msg::STATE_CAMERA_UPDATE : msg::STATE_IMU_PROPAGATED);
   m.valid(s.valid);
+  const Eigen::Quaterniond q = s.q_world_body.normalized();
+  m.quat_w_b({q.x(), q.y(), q.z(), q.w()});
   return m;
 }
 

@@ -154,6 +154,17 @@ std::string write_flight_report(const std::string& out_dir, const nlohmann::orde
     if (std::filesystem::exists(out_dir + "/latency.png")) h << "<img src=\"latency.png\" alt=\"latency per stage\">\n";
   }
 
+  if (has("estimate_drift")) {
+    const auto& d = j["estimate_drift"];
+    h << "<h2>State estimate against the truth</h2>\n<p>The frame the controller and the planner fly in (the "
+         "vehicle's own estimate, origin at take-off): largest position error "
+      << fixed(number(d, "max_position_error_m"), 2) << " m (at the end " << fixed(number(d, "final_position_error_m"), 2)
+      << " m), largest heading error " << fixed(number(d, "max_abs_yaw_error_deg"), 1) << "&deg; (at the end "
+      << fixed(number(d, "final_yaw_error_deg"), 1) << "&deg;).</p>\n";
+    if (std::filesystem::exists(out_dir + "/estimate_drift.png"))
+      h << "<img src=\"estimate_drift.png\" alt=\"estimate error over time\">\n";
+  }
+
   if (has("components")) {
     h << "<h2>Components</h2>\n<table><tr><th>component</th><th>state</th><th>mean CPU %</th><th>max CPU %</th>"
          "<th>peak RSS MB</th></tr>\n";

@@ -1,7 +1,10 @@
 #include "flight_watch.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstring>
+#include <deque>
 #include <optional>
 
 #include <opencv2/core.hpp>
@@ -13,6 +16,7 @@
 #include "mav_runtime/pubsub.hpp"
 #include "mav_runtime/topics.hpp"
 #include "mav_simPubSubTypes.h"
+#include "mav_statePubSubTypes.h"
 #include "mav_systemPubSubTypes.h"
 #include "sensor_msgsPubSubTypes.h"
 
@@ -45,6 +49,10 @@ struct FlightWatch::State {
   evaluation::SimWallMap sim_wall{10.0};
   evaluation::PipelineLatency latency;
   FlightFrames frames;
+  // Truth (t, x, y, yaw) of the last seconds, to compare the state estimate at its own stamp.
+  std::deque<std::array<double, 4>> recent_truth;
+  std::optional<Eigen::Vector2d> truth_origin_xy;
+  double next_drift_t_s = 0.0;
 };
 
 struct FlightWatch::Subscriptions {
@@ -59,6 +67,7 @@ struct FlightWatch::Subscriptions {
   runtime::Subscriber<msg::ObstacleMapPubSubType> map;
   runtime::Subscriber<msg::TrajectoryPubSubType> plan;
   runtime::Subscriber<msg::AttitudeCommandPubSubType> command;
+  runtime::Subscriber<msg::VehicleStatePubSubType> state;
 };
 
 FlightWatch::FlightWatch(runtime::Participant& participant, const std::string& vehicle, FlightFramesOptions frames)
@@ -88,6 +97,11 @@ FlightWatch::FlightWatch(runtime::Participant& participant, const std::string& v
           if (!g.pilot_in_control()) s.r.progress.autonomous_m += step;
         }
         if (s.r.path.empty() || (xy - s.r.path.back()).norm() >= 0.25) s.r.path.push_back(xy);
+        const auto& q = g.quat_w_b();  // (x, y, z, w)
+        const double yaw = std::atan2(2.0 * (q[3] * q[2] + q[0] * q[1]), 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]));
+        if (!s.truth_origin_xy) s.truth_origin_xy = xy;
+        s.recent_truth.push_back({1e-9 * static_cast<double>(g.header().t_ns()), xy.x(), xy.y(), yaw});
+        while (s.recent_truth.size() > 1000) s.recent_truth.pop_front();  // 5 s at 200 Hz
         s.r.last_xy = xy;
         s.have_pos = true;
       });
@@ -173,6 +187,24 @@ FlightWatch::FlightWatch(runtime::Participant& participant, const std::string& v
       participant, topic(runtime::Stream::kTrajectory), "sensor_record",
       [stage](const msg::Trajectory& m, const runtime::ReceiveInfo& info) {
         if (m.perception_t_ns() > 0) stage(PipelineStage::kPlan, m.perception_t_ns(), info);
+      });
+  subs_->state = runtime::make_subscriber<msg::VehicleStatePubSubType>(
+      participant, topic(runtime::Stream::kState), "state",
+      [&s](const msg::VehicleState& m, const runtime::ReceiveInfo&) {
+        if (!m.valid()) return;
+        const double t = 1e-9 * static_cast<double>(m.header().t_ns());
+        std::lock_guard<std::mutex> lock(s.mutex);
+        if (t < s.next_drift_t_s || !s.truth_origin_xy) return;
+        for (auto it = s.recent_truth.rbegin(); it != s.recent_truth.rend(); ++it) {
+          if (std::abs((*it)[0] - t) > 0.003) continue;  // the truth sample of its stamp (200 Hz)
+          const Eigen::Vector2d truth_xy = Eigen::Vector2d((*it)[1], (*it)[2]) - *s.truth_origin_xy;
+          const Eigen::Vector2d est_xy(m.pos_w_m()[0], m.pos_w_m()[1]);
+          s.r.drift.t_s.push_back(t);
+          s.r.drift.position_error_m.push_back((est_xy - truth_xy).norm());
+          s.r.drift.yaw_error_rad.push_back(std::remainder(m.yaw_rad() - (*it)[3], 2.0 * M_PI));
+          s.next_drift_t_s = t + 1.0;
+          break;
+        }
       });
   subs_->command = runtime::make_subscriber<msg::AttitudeCommandPubSubType>(
       participant, topic(runtime::Stream::kAttitudeCommand), "sensor_record",

@@ -45,6 +45,13 @@ struct FlightContact {
   double at_distance_m;
 };
 
+/// How far the state estimate (the frame the controller and planner fly in) is from the truth:
+/// position with the take-off offset removed (the estimate's origin is the take-off point),
+/// heading; sampled once a second of simulation time.
+struct EstimateDrift {
+  std::vector<double> t_s, position_error_m, yaw_error_rad;
+};
+
 /// A consistent copy of the flight's figures so far.
 struct FlightProgress {
   double distance_m = 0.0, autonomous_m = 0.0, sim_s = 0.0;
@@ -74,6 +81,7 @@ class FlightWatch {
     evaluation::PipelineFigures pipeline;
     double realtime_factor = 0.0;
     std::vector<FlightFrame> frames;
+    EstimateDrift drift;
   };
   Result finish();
 

@@ -227,6 +227,32 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   }
   j["components"] = comps;
   j["pipeline"] = pipeline_json(r);
+  {
+    // The estimate's drift against the truth (the frame everything onboard flies in).
+    const EstimateDrift& d = r.drift;
+    double max_pos = 0.0, max_yaw = 0.0;
+    for (const double e : d.position_error_m) max_pos = std::max(max_pos, e);
+    for (const double e : d.yaw_error_rad) max_yaw = std::max(max_yaw, std::abs(e));
+    j["estimate_drift"] = {{"samples", d.t_s.size()},
+                           {"max_position_error_m", max_pos},
+                           {"final_position_error_m", d.position_error_m.empty() ? 0.0 : d.position_error_m.back()},
+                           {"max_abs_yaw_error_deg", max_yaw * 180.0 / M_PI},
+                           {"final_yaw_error_deg", d.yaw_error_rad.empty() ? 0.0 : d.yaw_error_rad.back() * 180.0 / M_PI}};
+    if (d.t_s.size() >= 2) {
+      evaluation::LinePlot plot;
+      plot.title = "state estimate against the truth";
+      plot.x_label = "simulated time, s";
+      plot.y_label = "position error m / heading error deg";
+      std::vector<double> yaw_deg;
+      for (const double e : d.yaw_error_rad) yaw_deg.push_back(e * 180.0 / M_PI);
+      plot.series = {{"position error, m", d.t_s, d.position_error_m}, {"heading error, deg", d.t_s, yaw_deg}};
+      try {
+        evaluation::write_png(out + "/estimate_drift.png", evaluation::draw_line_plot(plot, cv::Size(900, 380)));
+      } catch (const std::exception& e) {
+        std::cerr << "mav fly: " << e.what() << "\n";
+      }
+    }
+  }
   nlohmann::ordered_json frames = nlohmann::json::array();
   std::filesystem::create_directories(out + "/frames");
   for (std::size_t i = 0; i < r.frames.size(); ++i) {
@@ -284,6 +310,12 @@ void print_flight_summary(const nlohmann::ordered_json& j, const std::string& ou
       std::printf("  %-8s %7.2f %8.1f %8.1f %8.1f\n", s.value("name", "").c_str(), s.value("rate_hz", 0.0),
                   ms("p50_ms"), ms("p95_ms"), ms("p99_ms"));
     }
+  }
+  if (j.contains("estimate_drift")) {
+    const auto& d = j["estimate_drift"];
+    std::printf("state estimate vs truth: position error max %.2f m (end %.2f m), heading error max %.1f deg (end %.1f deg)\n",
+                d.value("max_position_error_m", 0.0), d.value("final_position_error_m", 0.0),
+                d.value("max_abs_yaw_error_deg", 0.0), d.value("final_yaw_error_deg", 0.0));
   }
   std::printf("%-16s %-9s %9s %8s %8s\n", "component", "state", "mean cpu%", "max cpu%", "peak MB");
   for (const auto& [name, c] : j["components"].items()) {

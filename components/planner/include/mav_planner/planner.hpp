@@ -12,8 +12,11 @@
 //                  + w_goal * |end_xy - goal_xy|                           (m)
 //                  + w_heading * |wrap(end yaw - bearing end -> goal)|     (rad)
 //                  + w_smoothness * d(j, previous choice)                   (library metric, m).
-// The choice is the lowest P_collision, then the lowest cost, then the lowest index. If even
-// its P_collision exceeds max_collision_probability there is no safe trajectory: safe = false,
+// The choice is the lowest P_collision, then the lowest cost, then the lowest index
+// (weight_collision = 0, the paper's rule taken literally); with weight_collision > 0 it is the
+// lowest weight_collision * P_collision + cost among those at most max_collision_probability
+// (see the option for why). If the lowest P_collision exceeds max_collision_probability there is
+// no safe trajectory: safe = false,
 // library_index = -1 and no points, and the vehicle stops (the controller brakes and holds when
 // no new trajectory comes).
 //
@@ -29,6 +32,7 @@
 // The goal is used in the horizontal plane only (the library is planar).
 #include <array>
 #include <string>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -71,6 +75,22 @@ struct PlannerOptions {
   HypothesisUse hypotheses = HypothesisUse::kMulti;
   /// Speed the chosen trajectory is timed for, m/s; at most the library's design speed.
   double speed_mps = 1.5;
+  /// Half the camera's horizontal field of view, rad; 0: off. A map holds only what the camera
+  /// has seen, so a trajectory into space outside the view is not known to be free, only
+  /// unobserved: its samples there (beyond seen_radius_m, where the vehicle itself has just
+  /// been) count as colliding in every hypothesis. Without it the least-collision rule prefers
+  /// the sharpest turns into unseen space over a goal-ward trajectory one noisy hypothesis
+  /// grazes, and the vehicle wanders (flights in the high-density forest turned back and looped).
+  double field_of_view_half_rad = 0.0;
+  double seen_radius_m = 1.0;
+  /// 0: choose by P_collision first and by cost only among equals. With three hypotheses P
+  /// takes four values, so that rule throws away every trajectory the pessimistic near map
+  /// alone grazes, whatever it gains: in the high-density forest the vehicle took any direction
+  /// all three maps call free over the goal-ward one, and wandered (a 120 m flight made 7 m of
+  /// progress toward the goal; the single-map planner made 117 m). > 0: P_collision costs this
+  /// much per unit, so a near-map-only graze (P = 1/3) is avoided when that costs less than
+  /// weight_collision / 3 of the other terms (metres of goal distance at w_goal = 1).
+  double weight_collision = 0.0;
   /// The local grids the maps are turned into (key `grid:`).
   CollisionGridOptions grid;
 
@@ -89,6 +109,8 @@ struct PlanRequest {
   Eigen::Vector3d goal_w_m = Eigen::Vector3d::Zero();
   /// Library index chosen last time (smoothness term), -1 for none.
   int previous_index = -1;
+  /// Where the camera looks (the vehicle's yaw), rad; NaN: heading_rad. For the field of view.
+  double view_yaw_rad = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// One point of the chosen trajectory, world frame (the fields of mav::msg::TrajectoryPoint).
