@@ -28,7 +28,8 @@ TEST(MissionFlight, ThirtyMetresThroughTheLowDensityForest) {
   for (const char* c : {"sim", "sensors", "state_estimator", "controller", "direct_vo", "mapper", "planner"})
     EXPECT_TRUE(j["components"].contains(c)) << c << " sent no heartbeat\n" << r.out;
   for (const char* f : {"summary.json", "topdown.png", "deploy.yaml", "sim.yaml", "world.yaml", "flight.log",
-                        "report.html", "latency.png", "resources.png"})
+                        "report.html", "latency.png", "resources.png", "qos.xml", "controller.yaml", "mapper.yaml",
+                        "estimate_drift.png"})
     EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
   // Every camera frame's way through the chain is followed: each stage, down to the controller's
   // command on the plan of that frame, was reached by frames (the figures themselves are for
@@ -40,4 +41,7 @@ TEST(MissionFlight, ThirtyMetresThroughTheLowDensityForest) {
   // The Fig. 6-style example (image | estimated depth | true depth) of the report.
   ASSERT_FALSE(j["frames"].empty()) << r.out;
   EXPECT_TRUE(std::filesystem::exists(out + "/" + j["frames"][0]["file"].get<std::string>()));
+  // The state estimate the planner flies in stays near the truth over the flight.
+  EXPECT_GT(j["estimate_drift"]["samples"].get<int>(), 10);
+  EXPECT_LT(j["estimate_drift"]["max_position_error_m"].get<double>(), 3.0) << j["estimate_drift"].dump();
 }

@@ -31,9 +31,12 @@ struct EvalFlightFlags {
   bool json = false;
 };
 
+/// The mission ended as planned: its figures count. A component that did not stop cleanly after
+/// the end (Fast DDS 2.9 can abort in a discovery timer during shutdown) is reported, not a
+/// reason to fly the cell again.
 bool finished_flight(const nlohmann::json& s) {
   const std::string end = s.value("end", "");
-  return (end == "distance reached" || end == "time limit reached") && s.value("all_components_clean", false);
+  return end == "distance reached" || end == "time limit reached";
 }
 
 std::optional<nlohmann::json> load_summary(const std::string& path) {
@@ -175,7 +178,11 @@ int run_eval_flight(const EvalFlightFlags& f) {
         // within its lease) is discovered by the next.
         r.domain = 1 + static_cast<int>((static_cast<std::size_t>(::getpid()) + done) % 229);
         const MissionFlightOutcome o = fly_mission(r);
-        if (o.exit_code != 0) {
+        if (o.exit_code != 0 && finished_flight(o.summary)) {
+          std::cerr << "mav eval flight: the flight in " << dir << " ended as planned but a component did not stop "
+                       "cleanly (see its flight.log); its figures count\n";
+        }
+        if (!finished_flight(o.summary)) {
           std::cerr << "mav eval flight: the flight in " << dir << " did not finish (" << o.summary.value("end", "")
                     << "); stopping the campaign: rerun with --resume to go on\n";
           stopped = true;

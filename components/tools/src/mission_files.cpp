@@ -29,6 +29,18 @@ std::string save(const YAML::Node& node, const std::string& path, const std::str
   return path;
 }
 
+/// A verbatim copy of `from` (relative: to the source folder) as out_dir/name, temp then rename.
+std::string snapshot(const std::string& src, const std::string& from, const std::string& out_dir, const std::string& name) {
+  std::filesystem::path in(from);
+  if (in.is_relative()) in = std::filesystem::path(src) / in;
+  const std::string to = out_dir + "/" + name, tmp = to + ".tmp";
+  std::error_code ec;
+  std::filesystem::copy_file(in, tmp, std::filesystem::copy_options::overwrite_existing, ec);
+  if (ec) throw std::runtime_error(in.string() + ": cannot be copied to " + tmp + ": " + ec.message());
+  std::filesystem::rename(tmp, to);
+  return to;
+}
+
 YAML::Node xy(const Eigen::Vector2d& v) {
   YAML::Node n(YAML::NodeType::Sequence);
   n.push_back(v.x());
@@ -87,14 +99,18 @@ FlightFiles write_flight_files(const MissionSpec& m, const std::string& src, con
     deploy["link"] = transport.link;
     for (auto host : deploy["hosts"]) host.second.remove("transport");
   }
-  if (!transport.qos_file.empty())
-    deploy["qos"] = std::filesystem::absolute(transport.qos_file).lexically_normal().string();
+  // Every config the flight uses is copied into its folder and flown from there: the folder
+  // records exactly what flew, and editing config/ during a campaign changes no later flight.
+  const std::string qos = transport.qos_file.empty() ? deploy["qos"].as<std::string>()
+                                                     : std::filesystem::absolute(transport.qos_file).string();
+  deploy["qos"] = snapshot(src, qos, out_dir, "qos.xml");
   for (auto host : deploy["hosts"]) {
     for (auto c : host.second["components"]) {
       const std::string name = c["component"].as<std::string>();
       if (name == "sim") c["config"] = f.sim;
-      if (name == "sensors") c["config"] = f.sensors;
-      if (name == "planner") c["config"] = f.planner;
+      else if (name == "sensors") c["config"] = f.sensors;
+      else if (name == "planner") c["config"] = f.planner;
+      else if (c["config"]) c["config"] = snapshot(src, c["config"].as<std::string>(), out_dir, c["name"].as<std::string>() + ".yaml");
       if (name == "mapper" || name == "planner") {
         YAML::Node args = c["args"];
         args.push_back("--mode");

@@ -3,7 +3,8 @@
 // mission's seed), the simulator's and the sensors' configs (that world, the mission's wind,
 // the safety pilot on), the planner's config (goal, speed) and a deploy file of every host with
 // the mode passed to the mapper and the planner. Each is the shipped config with the mission's
-// changes, so a flight can be re-run by hand with `mav launch <out>/deploy.yaml`.
+// changes, and every other component config and the QoS file are copied verbatim, so the folder
+// is what flew and a flight can be re-run by hand with `mav launch <out>/deploy.yaml`.
 #include <string>
 
 #include "mission_spec.hpp"

@@ -108,6 +108,16 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   const launch::DeployPaths paths{src, runtime::executable_dir()};
   const launch::DeployFile deploy = launch::load_deploy_file(files.deploy, paths);
   std::vector<launch::ProcessSpec> processes = launch::plan_launch(deploy, {}, {});
+  if (req.dry_run) {
+    for (const launch::ProcessSpec& p : processes) {
+      std::string line;
+      for (const std::string& a : p.argv) line += (line.empty() ? "" : " ") + a;
+      std::cout << line << "\n";
+    }
+    std::cerr << "dry run: the flight's files are in " << out << " (mav launch " << files.deploy << " flies it)\n";
+    outcome.summary = {{"dry_run", true}, {"deploy", files.deploy}};
+    return outcome;
+  }
   launch::SupervisorOptions so;
   so.handle_signals = req.handle_signals;
   so.duration_s = m.effective_time_limit_s() + 60.0;  // a backstop: the harness stops it earlier
@@ -346,6 +356,7 @@ void add_fly_mission_options(CLI::App& fly) {
   fly.add_option("--qos", r.qos_file, "Fast DDS XML profiles (default config/qos/profiles.xml)")
       ->check(CLI::ExistingFile);
   fly.add_flag("--json", flags->json, "machine-readable summary on stdout");
+  fly.add_flag("--dry-run", r.dry_run, "write the flight's files and print its command lines, fly nothing");
   fly.callback([flags, &fly] {
     if (fly.get_subcommands().empty() && flags->request.mission.empty()) throw CLI::CallForHelp();
     if (flags->request.mission.empty()) return;
@@ -355,6 +366,7 @@ void add_fly_mission_options(CLI::App& fly) {
       throw CLI::RuntimeError(2);
     }
     const MissionFlightOutcome o = fly_mission(flags->request);
+    if (flags->request.dry_run) return;
     if (flags->json) {
       std::cout << o.summary.dump(2) << std::endl;
     } else {

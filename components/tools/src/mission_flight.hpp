@@ -20,6 +20,7 @@ struct MissionFlightRequest {
   std::string link;                    ///< link emulation spec; empty: none
   bool progress = true;                ///< a progress line every 5 s on stderr
   bool handle_signals = true;          ///< Ctrl-C stops the flight (and writes what was flown)
+  bool dry_run = false;                ///< write the flight's files and print its command lines only
 };
 
 struct MissionFlightOutcome {
