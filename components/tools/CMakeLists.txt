@@ -10,6 +10,7 @@ add_executable(mav
   src/bench_base_station.cpp
   src/bench_command.cpp
   src/bench_flight_software.cpp
+  src/bench_link.cpp
   src/config_path.cpp
   src/dataset_command.cpp
   src/eval_command.cpp

@@ -1,4 +1,5 @@
 #include "bench_command.hpp"
+#include "bench_link.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -174,6 +175,7 @@ void register_bench_command(CLI::App& app) {
 
   register_flight_software_benchmarks(*bench);
   register_base_station_benchmarks(*bench);
+  register_link_benchmark(*bench);
 }
 
 }  // namespace mav::tools
