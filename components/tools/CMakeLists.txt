@@ -32,7 +32,7 @@ add_executable(mav
   src/tool_participant.cpp
   src/topic_command.cpp
   src/vo_sequence.cpp)
-target_link_libraries(mav PRIVATE mav_tools_reports mav_runtime mav_runtime_bench mav_introspection mav_launch mav_sensors_core mav_sim_core mav_world_core
+target_link_libraries(mav PRIVATE mav_tools_reports mav_msgconv mav_runtime mav_runtime_bench mav_introspection mav_launch mav_sensors_core mav_sim_core mav_world_core
                       mav_evaluation_core mav_geometry_core mav_controller_eval mav_direct_vo_core mav_direct_vo_sim mav_planner_core mav_mapper_sim mav_state_estimator_eval
                       nlohmann_json::nlohmann_json CLI11::CLI11 yaml-cpp)
 

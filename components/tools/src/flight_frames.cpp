@@ -33,15 +33,23 @@ void label(cv::Mat& panel, const std::string& text) {
 
 }  // namespace
 
+bool FlightFrames::wants(std::int64_t t_ns) const {
+  if (done()) return false;
+  if (first_depth_t_ns_ < 0) return true;  // the first due time is not known yet
+  // 15 Hz frames: history frames span history / 15 s before the due time.
+  const auto span_ns = static_cast<std::int64_t>(1e9 * static_cast<double>(options_.history) / 15.0);
+  return t_ns >= next_due_t_ns_ - span_ns;
+}
+
 void FlightFrames::on_jpeg(std::int64_t t_ns, std::vector<unsigned char> jpeg) {
   if (frames_.size() >= options_.max_frames) return;
   jpegs_.emplace_back(t_ns, std::move(jpeg));
   keep_last(jpegs_, options_.history);
 }
 
-void FlightFrames::on_true_depth(std::int64_t t_ns, const cv::Mat& depth_m) {
+void FlightFrames::on_true_depth(std::int64_t t_ns, cv::Mat depth_m) {
   if (frames_.size() >= options_.max_frames || depth_m.type() != CV_32FC1) return;
-  true_depths_.emplace_back(t_ns, depth_m.clone());
+  true_depths_.emplace_back(t_ns, std::move(depth_m));
   keep_last(true_depths_, options_.history);
 }
 

@@ -34,9 +34,12 @@ class FlightFrames {
  public:
   explicit FlightFrames(FlightFramesOptions options = {}) : options_(options) {}
 
+  /// Whether an image or true depth of stamp t_ns may still be needed (not all done, and not
+  /// older than the history before the next example is due): the caller skips copying the rest.
+  bool wants(std::int64_t t_ns) const;
   void on_jpeg(std::int64_t t_ns, std::vector<unsigned char> jpeg);
-  /// `depth_m` CV_32FC1 (copied).
-  void on_true_depth(std::int64_t t_ns, const cv::Mat& depth_m);
+  /// `depth_m` CV_32FC1, kept as given (the caller hands over its own buffer).
+  void on_true_depth(std::int64_t t_ns, cv::Mat depth_m);
   /// A depth map of the keyframe at `keyframe_t_ns`, `inv_depth_per_m` row-major width x height,
   /// 0 where invalid. Composes an example when one is due and the keyframe's image and true depth
   /// are still held; returns whether it did.

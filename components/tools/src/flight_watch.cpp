@@ -10,6 +10,8 @@
 #include <opencv2/core.hpp>
 
 #include "mav_controlPubSubTypes.h"
+#include "mav_msgconv/sensor_conversions.hpp"
+#include "mav_sim/inner_loop.hpp"
 #include "mav_mappingPubSubTypes.h"
 #include "mav_perceptionPubSubTypes.h"
 #include "mav_planningPubSubTypes.h"
@@ -32,10 +34,6 @@ const char* state_name(msg::ComponentState s) {
     case msg::COMPONENT_STOPPING: return "stopping";
   }
   return "?";
-}
-
-std::int64_t stamp_ns(const builtin_interfaces::msg::Time& t) {
-  return static_cast<std::int64_t>(t.sec()) * 1'000'000'000LL + static_cast<std::int64_t>(t.nanosec());
 }
 
 }  // namespace
@@ -98,7 +96,7 @@ FlightWatch::FlightWatch(runtime::Participant& participant, const std::string& v
         }
         if (s.r.path.empty() || (xy - s.r.path.back()).norm() >= 0.25) s.r.path.push_back(xy);
         const auto& q = g.quat_w_b();  // (x, y, z, w)
-        const double yaw = std::atan2(2.0 * (q[3] * q[2] + q[0] * q[1]), 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]));
+        const double yaw = sim::yaw_of(Eigen::Quaterniond(q[3], q[0], q[1], q[2]));
         if (!s.truth_origin_xy) s.truth_origin_xy = xy;
         s.recent_truth.push_back({1e-9 * static_cast<double>(g.header().t_ns()), xy.x(), xy.y(), yaw});
         while (s.recent_truth.size() > 1000) s.recent_truth.pop_front();  // 5 s at 200 Hz
@@ -146,23 +144,24 @@ FlightWatch::FlightWatch(runtime::Participant& participant, const std::string& v
   subs_->video = runtime::make_subscriber<sensor_msgs::msg::CompressedImagePubSubType>(
       participant, topic(runtime::Stream::kFrontCompressed), "sensor_record",
       [&s](const sensor_msgs::msg::CompressedImage& m, const runtime::ReceiveInfo& info) {
-        const std::int64_t t = stamp_ns(m.header().stamp());
+        const std::int64_t t = msgconv::stamp_ns(m.header().stamp());
         std::lock_guard<std::mutex> lock(s.mutex);
         const std::optional<std::int64_t> capture = s.sim_wall.wall_at(t);
         if (!capture) return;  // before the first truth: no capture time
         s.latency.on_capture(t, *capture);
         s.latency.on_stage(evaluation::PipelineStage::kCamera, t, info.source_t_ns);
-        s.frames.on_jpeg(t, m.data());
+        if (s.frames.wants(t)) s.frames.on_jpeg(t, m.data());
       });
   subs_->true_depth = runtime::make_subscriber<sensor_msgs::msg::ImagePubSubType>(
       participant, topic(runtime::Stream::kTrueDepth), "sensor",
       [&s](const sensor_msgs::msg::Image& m, const runtime::ReceiveInfo&) {
         if (m.encoding() != "32FC1" || m.data().size() != static_cast<std::size_t>(m.width()) * m.height() * 4) return;
+        const std::int64_t t = msgconv::stamp_ns(m.header().stamp());
         std::lock_guard<std::mutex> lock(s.mutex);
-        if (s.frames.done()) return;
+        if (!s.frames.wants(t)) return;  // most frames: no 1.2 MB copy
         cv::Mat depth(static_cast<int>(m.height()), static_cast<int>(m.width()), CV_32FC1);
         std::memcpy(depth.data, m.data().data(), m.data().size());
-        s.frames.on_true_depth(stamp_ns(m.header().stamp()), depth);
+        s.frames.on_true_depth(t, std::move(depth));
       });
   subs_->vo = runtime::make_subscriber<msg::VoPosePubSubType>(
       participant, topic(runtime::Stream::kVoPose), "sensor_record",

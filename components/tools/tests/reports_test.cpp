@@ -116,6 +116,14 @@ TEST(FlightFrames, ComposesImageEstimateAndTruthOfTheKeyframeWhenDue) {
   }
   ASSERT_EQ(frames.frames().size(), 2u);  // at 1 s, then 3 s; then the maximum
   EXPECT_TRUE(frames.done());
+  EXPECT_FALSE(frames.wants(7 * s_ns));  // all taken: nothing more is copied
+  FlightFramesOptions few = o;
+  few.history = 15;  // 1 s of 15 Hz frames before a due time
+  FlightFrames gated(few);
+  EXPECT_TRUE(gated.wants(0));  // before the first depth map the due time is unknown
+  gated.on_depth_map(0, Scene::kW, Scene::kH, s.inv_depth.data());  // first due at 1 s
+  EXPECT_FALSE(gated.wants(-s_ns / 2));
+  EXPECT_TRUE(gated.wants(s_ns / 2));
   EXPECT_EQ(frames.frames()[0].t_ns, 1 * s_ns);
   EXPECT_EQ(frames.frames()[1].t_ns, 3 * s_ns);
   const FlightFrame& f = frames.frames()[0];
