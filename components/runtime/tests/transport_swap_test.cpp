@@ -29,7 +29,9 @@ namespace {
 int test_domain() { return 1 + static_cast<int>(::getpid() % 229); }
 
 constexpr int kSamples = 200;
-constexpr auto kMatchTimeout = std::chrono::seconds(10);
+// Discovery across a 30 % lossy link took over 10 s in one CI run (the SPDP announcements are
+// lost too); a slow match is not what these tests measure.
+constexpr auto kMatchTimeout = std::chrono::seconds(30);
 
 /// Reliable keep-all with a 100 ms heartbeat (repairs losses quickly), best effort keep-last-500,
 /// and a participant that announces itself often at start (discovery crosses the lossy link too).
