@@ -11,6 +11,7 @@ add_library(mav_runtime STATIC
   src/counters.cpp
   src/link_emulation_transport.cpp
   src/log.cpp
+  src/lockstep_member.cpp
   src/loopback_transports.cpp
   src/participant.cpp
   src/paths.cpp

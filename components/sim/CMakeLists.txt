@@ -14,6 +14,7 @@ mav_add_library(mav_sim_core
     src/wind.cpp
     src/safety_pilot.cpp
     src/simulation.cpp
+    src/lockstep_ledger.cpp
   DEPS mav_config mav_common mav_world_core Eigen3::Eigen)
 
 # The node: build/bin/mav_sim.
@@ -25,5 +26,6 @@ if(MAV_BUILD_TESTS)
   mav_add_test(sim_guard_test SOURCES tests/autopilot_guard_test.cpp DEPS mav_sim_core LABELS unit)
   mav_add_test(sim_wind_test SOURCES tests/wind_test.cpp DEPS mav_sim_core LABELS unit)
   mav_add_test(sim_simulation_test SOURCES tests/simulation_test.cpp DEPS mav_sim_core LABELS unit)
+  mav_add_test(sim_lockstep_ledger_test SOURCES tests/lockstep_ledger_test.cpp DEPS mav_sim_core LABELS unit)
   mav_add_test(sim_safety_pilot_test SOURCES tests/safety_pilot_test.cpp DEPS mav_sim_core LABELS unit TIMEOUT 60)
 endif()

@@ -3,7 +3,6 @@
 backend: sim
 world: config/world/forest_high.yaml     # the same world file the simulator loads
 jpeg_quality: 80                         # front camera also JPEG-compressed for the video link; 0: off
-lockstep: false                          # true when the simulator runs in lockstep and waits for us
 camera_frame_id: cam_front
 imu_frame_id: imu
 sim:

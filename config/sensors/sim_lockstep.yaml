@@ -3,7 +3,6 @@
 backend: sim
 world: config/world/forest_high.yaml     # the same world file the simulator loads
 jpeg_quality: 80                         # front camera also JPEG-compressed for the video link; 0: off
-lockstep: true                           # acknowledge every truth step to the lockstep simulator
 camera_frame_id: cam_front
 imu_frame_id: imu
 sim:

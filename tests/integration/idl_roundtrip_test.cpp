@@ -37,7 +37,7 @@ using eprosima::fastrtps::rtps::SerializedPayload_t;
   X(geometry_msgs::msg::Twist) X(geometry_msgs::msg::TwistWithCovariance) X(sensor_msgs::msg::Image)              \
   X(sensor_msgs::msg::CompressedImage) X(sensor_msgs::msg::RegionOfInterest) X(sensor_msgs::msg::CameraInfo)      \
   X(sensor_msgs::msg::Imu) X(sensor_msgs::msg::Range) X(nav_msgs::msg::Odometry) X(nav_msgs::msg::Path)           \
-  X(mav::core::Header) X(mav::msg::VehicleState) X(mav::msg::GroundTruth) X(mav::msg::CollisionEvent) X(mav::msg::InterventionEvent) X(mav::msg::StepAck)             \
+  X(mav::core::Header) X(mav::msg::VehicleState) X(mav::msg::GroundTruth) X(mav::msg::CollisionEvent) X(mav::msg::InterventionEvent) X(mav::msg::TopicCount) X(mav::msg::StepAck) \
   X(mav::msg::VoPose) X(mav::msg::DepthMap) X(mav::msg::OccupancyMap) X(mav::msg::ObstacleMap) X(mav::msg::TrajectoryPoint)                \
   X(mav::msg::Trajectory) X(mav::msg::AttitudeCommand) X(mav::msg::WindEstimate) X(mav::msg::Counter)             \
   X(mav::msg::Heartbeat)

@@ -1,7 +1,8 @@
 // Lockstep: the simulator advances only when the sensors component and a pilot (this test,
-// closing the loop on the ground truth) have finished each step, so two flights with the same
-// seeds are identical to the last bit, whatever the machine's speed; the sensors publish
-// exactly one IMU sample per truth step and the frames at their rates.
+// closing the loop on the ground truth through the runtime's LockstepMember) have finished each
+// tick and nothing either sent is in flight, so two flights with the same seeds are identical
+// to the last bit, whatever the machine's speed; the sensors publish exactly one IMU sample per
+// truth step and the frames at their rates, and the pilot, a member, takes every one of them.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,7 @@
 
 #include "dds_test_domain.hpp"
 #include "mav_controlPubSubTypes.h"
+#include "mav_runtime/lockstep.hpp"
 #include "mav_runtime/pubsub.hpp"
 #include "mav_runtime/topics.hpp"
 #include "mav_simPubSubTypes.h"
@@ -46,29 +48,32 @@ FlightLog fly(const std::string& dir, int domain) {
                            "duration_s: 2.0\nsimulation:\n  wind: {seed: 3, mean_world_mps: [0.5, 0.5, 0], "
                            "gusts: {enabled: true, rate_per_s: 1.0}}\n");
   write(dir + "/sensors.yaml",
-        "backend: sim\nworld: " + dir + "/world.yaml\nlockstep: true\njpeg_quality: 0\nsim:\n"
+        "backend: sim\nworld: " + dir + "/world.yaml\njpeg_quality: 0\nsim:\n"
         "  front_camera: {rate_hz: 15, intrinsics: {width_px: 160, height_px: 120, fx_px: 100, fy_px: 100, "
         "cx_px: 79.5, cy_px: 59.5}}\n"
         "  down_camera: {rate_hz: 50, intrinsics: {width_px: 80, height_px: 60, fx_px: 50, fy_px: 50, cx_px: 39.5, "
         "cy_px: 29.5}}\n  true_depth: false\n");
   write(dir + "/deploy.yaml", "domain: " + std::to_string(domain) + "\ntransport: shm\nvehicle: mav1\nhosts:\n"
-                              "  sim:\n    components:\n      - {name: sim, component: sim, config: " + dir + "/sim.yaml}\n"
+                              "  sim:\n    components:\n      - {name: sim, component: sim, config: " + dir + "/sim.yaml, args: [--lockstep]}\n"
                               "  vehicle:\n    components:\n      - {name: sensors, component: sensors, config: " + dir +
-                              "/sensors.yaml}\n");
+                              "/sensors.yaml, args: [--lockstep]}\n");
 
   runtime::Logger log(runtime::LogLevel::kWarn);
   runtime::Counters counters;
   runtime::ParticipantOptions po;
   po.domain_id = domain;
   po.name = "pilot";
+  po.lockstep = runtime::LockstepRole::kMember;
+  po.lockstep_exempt_topics = runtime::lockstep_exempt_topics("mav1");
   runtime::Participant participant(po, log, counters);
+  std::atomic<std::int64_t> tick_ns{0};
+  participant.set_source_clock([&] { return tick_ns.load() + 1; });
+  runtime::LockstepMember member(participant, "mav1", "pilot", [&](std::int64_t t) { tick_ns = t; }, {});
   const auto topic = [](runtime::Stream s) { return runtime::topic_name("mav1", s); };
 
   std::mutex mutex;
   FlightLog flight;
-  std::uint32_t commands_sent = 0;
   auto commands = runtime::make_publisher<msg::AttitudeCommandPubSubType>(participant, topic(runtime::Stream::kAttitudeCommand), "command");
-  auto acks = runtime::make_publisher<msg::StepAckPubSubType>(participant, topic(runtime::Stream::kStepAck), "state");
   auto truth = runtime::make_subscriber<msg::GroundTruthPubSubType>(
       participant, topic(runtime::Stream::kGroundTruth), "truth",
       [&](const msg::GroundTruth& gt, const runtime::ReceiveInfo&) {
@@ -86,14 +91,7 @@ FlightLog fly(const std::string& dir, int domain) {
           c.vertical_mode(msg::VERTICAL_CLIMB_RATE);
           c.climb_rate_mps(std::clamp(1.0 * (1.6 - gt.pos_w_m()[2]), -1.0, 1.0));
           commands.publish(c);
-          ++commands_sent;
         }
-        msg::StepAck ack;
-        ack.vehicle_id("mav1");
-        ack.component_name("pilot");
-        ack.header().t_ns(t);
-        ack.commands_sent(commands_sent);
-        acks.publish(ack);
       });
   auto imu = runtime::make_subscriber<sensor_msgs::msg::ImuPubSubType>(
       participant, topic(runtime::Stream::kImu), "sensor_record", [&](const sensor_msgs::msg::Imu&, const runtime::ReceiveInfo&) {
@@ -113,6 +111,7 @@ FlightLog fly(const std::string& dir, int domain) {
         ++flight.down_frames;
       });
 
+  member.start();
   test::ChildProcess launch(test::bin_dir() + "/mav launch " + dir + "/deploy.yaml", dir + "/launch.log");
   const bool done = test::wait_until(
       [&] {
@@ -124,6 +123,7 @@ FlightLog fly(const std::string& dir, int domain) {
   // Let the last step's sensor samples arrive before stopping.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_EQ(launch.stop(), 0) << test::slurp(dir + "/launch.log");
+  member.stop();
   std::lock_guard<std::mutex> lock(mutex);
   return flight;
 }
@@ -147,13 +147,11 @@ TEST(SimLockstep, SameSeedsGiveTheSameFlight) {
   }
   // The pilot flew it forward.
   EXPECT_GT(first.truth.back().p[0], 0.5);
-  // One IMU sample per truth step and frames at their rates. These streams are best effort
-  // (the "sensor" profile) and this test's reader is not part of the lockstep; its deep
-  // "sensor_record" history keeps a descheduled reader from losing samples (with the sensor
-  // reader's depth of 10, 79 of 401 IMU samples arrived once on a loaded machine), and the
-  // counts keep a small margin. The
-  // determinism above is exact because the truth is reliable and the pilot is in the loop.
-  EXPECT_GE(first.imu, 380u);                                        // of 401
-  EXPECT_NEAR(static_cast<double>(first.front_frames), 30.0, 3.0);  // 15 Hz over 2 s
-  EXPECT_NEAR(static_cast<double>(first.down_frames), 100.0, 5.0);  // 50 Hz
+  // One IMU sample per truth step and frames at their rates, every one taken: the pilot is a
+  // lockstep member, so the simulator waited for it to take each. The samples the sensors wrote
+  // at the last tick (t = 2 s) belong to a tick that never ran.
+  EXPECT_EQ(first.imu, 400u);
+  EXPECT_EQ(first.front_frames, 30u);
+  EXPECT_EQ(first.down_frames, 100u);
+  EXPECT_EQ(second.imu, first.imu);
 }

@@ -160,7 +160,14 @@ class ControllerComponent final : public runtime::Component {
           if (m.vehicle_id() != ctx_.vehicle_id) return "trajectory of vehicle '" + m.vehicle_id() + "'";
           return std::nullopt;
         });
-    loop_ = std::jthread([this](std::stop_token stop) { control_loop(stop); });
+    // Lockstep: the control step runs at the simulator's ticks (on_lockstep_tick), after the
+    // tick's states and trajectories arrived; otherwise on its own thread on the component clock.
+    if (!ctx_.lockstep) loop_ = std::jthread([this](std::stop_token stop) { control_loop(stop); });
+  }
+
+  void on_lockstep_tick(std::int64_t t_ns) override {
+    if (next_ns_ < 0) next_ns_ = t_ns;
+    if (t_ns >= next_ns_) control_step(t_ns);
   }
 
   void stop() override {
@@ -183,42 +190,46 @@ class ControllerComponent final : public runtime::Component {
 
  private:
   void control_loop(std::stop_token stop) {
-    std::int64_t next_ns = ctx_.clock.now_ns();
-    ControllerMode previous = ControllerMode::kNoState;
+    next_ns_ = ctx_.clock.now_ns();
     while (!stop.stop_requested()) {
-      if (!ctx_.clock.sleep_until_ns(next_ns)) break;
-      const std::int64_t now = ctx_.clock.now_ns();
-      // Steps on the model's grid; after a stall (a paused sim clock) skip to now, never burst.
-      next_ns += period_ns_;
-      if (next_ns <= now) next_ns = now + period_ns_;
-      ControlOutput out;
-      std::int64_t perception_t_ns = 0;
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        out = controller_->step(now);
-        if (out.mode == ControllerMode::kTracking) perception_t_ns = flown_perception_t_ns_;
+      if (!ctx_.clock.sleep_until_ns(next_ns_)) break;
+      control_step(ctx_.clock.now_ns());
+    }
+  }
+
+  /// One step on the model's grid at `now`: the command and the wind estimate.
+  void control_step(std::int64_t now) {
+    // After a stall (a paused sim clock) skip to now, never burst.
+    next_ns_ += period_ns_;
+    if (next_ns_ <= now) next_ns_ = now + period_ns_;
+    ControlOutput out;
+    std::int64_t perception_t_ns = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      out = controller_->step(now);
+      if (out.mode == ControllerMode::kTracking) perception_t_ns = flown_perception_t_ns_;
+    }
+    if (!out.step_accepted) return;
+    ++steps_;
+    msg::AttitudeCommand command = to_msg(out.command, ctx_.vehicle_id, seq_);
+    command.trajectory_perception_t_ns(perception_t_ns);
+    command_pub_.publish(command);
+    wind_pub_.publish(to_msg(out.wind, now, ctx_.vehicle_id, seq_));
+    ++seq_;
+    if (out.mode != previous_mode_) {
+      const bool failsafe = out.mode == ControllerMode::kBraking || out.mode == ControllerMode::kHolding;
+      if (failsafe && (previous_mode_ == ControllerMode::kTracking || previous_mode_ == ControllerMode::kNoState))
+        ++failsafe_entries_;
+      if (failsafe) {
+        ctx_.log.warn() << "mode " << to_string(previous_mode_) << " -> " << to_string(out.mode);
+      } else {
+        ctx_.log.info() << "mode " << to_string(previous_mode_) << " -> " << to_string(out.mode);
       }
-      if (!out.step_accepted) continue;
-      ++steps_;
-      msg::AttitudeCommand command = to_msg(out.command, ctx_.vehicle_id, seq_);
-      command.trajectory_perception_t_ns(perception_t_ns);
-      command_pub_.publish(command);
-      wind_pub_.publish(to_msg(out.wind, now, ctx_.vehicle_id, seq_));
-      ++seq_;
-      if (out.mode != previous) {
-        const bool failsafe = out.mode == ControllerMode::kBraking || out.mode == ControllerMode::kHolding;
-        if (failsafe && (previous == ControllerMode::kTracking || previous == ControllerMode::kNoState)) ++failsafe_entries_;
-        if (failsafe) {
-          ctx_.log.warn() << "mode " << to_string(previous) << " -> " << to_string(out.mode);
-        } else {
-          ctx_.log.info() << "mode " << to_string(previous) << " -> " << to_string(out.mode);
-        }
-        previous = out.mode;
-      }
-      if (log_ && out.mode != ControllerMode::kNoState && !log_->append({now, out.x, out.u_world})) {
-        ctx_.log.error() << "flight log " << log_->path() << ": write failed, logging stopped";
-        log_.reset();
-      }
+      previous_mode_ = out.mode;
+    }
+    if (log_ && out.mode != ControllerMode::kNoState && !log_->append({now, out.x, out.u_world})) {
+      ctx_.log.error() << "flight log " << log_->path() << ": write failed, logging stopped";
+      log_.reset();
     }
   }
 
@@ -233,6 +244,8 @@ class ControllerComponent final : public runtime::Component {
   std::atomic<std::uint64_t>& steps_;
   std::unique_ptr<FlightLogWriter> log_;
   std::uint32_t seq_ = 0;
+  std::int64_t next_ns_ = -1;  // the next step on the model's grid (control thread or lockstep tick)
+  ControllerMode previous_mode_ = ControllerMode::kNoState;
   std::int64_t flown_perception_t_ns_ = 0;  // guarded by mutex_: the latency chain's last link
   runtime::Publisher<msg::AttitudeCommandPubSubType> command_pub_;
   runtime::Publisher<msg::WindEstimatePubSubType> wind_pub_;

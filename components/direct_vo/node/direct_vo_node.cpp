@@ -6,7 +6,8 @@
 //
 // Threads: DDS callbacks only copy inputs into small buffers; one worker runs the VO on the
 // newest frame (older frames waiting behind a busy worker are dropped and counted: latency
-// matters more than completeness for a vehicle in flight).
+// matters more than completeness for a vehicle in flight). In lockstep there is no worker: the
+// callback that completes a frame's inputs runs the VO, before the tick is acknowledged.
 #include <cmath>
 #include <condition_variable>
 #include <deque>
@@ -32,6 +33,12 @@ namespace {
 struct PendingFrame {
   std::int64_t t_ns = 0;
   cv::Mat image_u8;
+};
+
+/// A frame with the gyro samples and vehicle positions that arrived up to its processing.
+struct FrameInputs {
+  PendingFrame frame;
+  std::vector<std::pair<std::int64_t, Eigen::Vector3d>> gyro, positions;
 };
 
 msg::TrackingStatus to_status(const VoFrameResult& r) {
@@ -84,6 +91,7 @@ class VoComponent final : public runtime::Component {
             if (gyro_.size() > 4000) gyro_.pop_front();  // 20 s at 200 Hz without a frame: keep the newest
           }
           cv_.notify_one();
+          if (ctx_.lockstep) process_when_ready();
         },
         [](const sensor_msgs::msg::Imu& m) { return runtime::check_imu(m); });
     states_ = runtime::make_subscriber<msg::VehicleStatePubSubType>(
@@ -98,6 +106,7 @@ class VoComponent final : public runtime::Component {
             if (positions_.size() > 4000) positions_.pop_front();
           }
           cv_.notify_one();
+          if (ctx_.lockstep) process_when_ready();
         },
         [this](const msg::VehicleState& m) -> std::optional<std::string> {
           if (m.vehicle_id() != ctx_.vehicle_id) return "state of vehicle '" + m.vehicle_id() + "'";
@@ -132,7 +141,7 @@ class VoComponent final : public runtime::Component {
           },
           [](const sensor_msgs::msg::Image& m) { return runtime::check_image(m); });
     }
-    worker_ = std::jthread([this](std::stop_token stop) { work(stop); });
+    if (!ctx_.lockstep) worker_ = std::jthread([this](std::stop_token stop) { work(stop); });
   }
 
   void stop() override {
@@ -202,12 +211,42 @@ class VoComponent final : public runtime::Component {
       pending_ = PendingFrame{t_ns, std::move(image)};
     }
     cv_.notify_one();
+    if (ctx_.lockstep) process_when_ready();
+  }
+
+  /// Under mutex_: the pending frame with every gyro sample and position buffered so far.
+  FrameInputs take_pending() {
+    FrameInputs in;
+    if (newest_gyro_ns_ < pending_->t_ns || newest_position_ns_ < pending_->t_ns) ++inputs_late_;
+    in.frame = std::move(*pending_);
+    pending_.reset();
+    in.gyro.assign(gyro_.begin(), gyro_.end());
+    gyro_.clear();
+    in.positions.assign(positions_.begin(), positions_.end());
+    positions_seen_ += positions_.size();
+    positions_.clear();
+    return in;
+  }
+
+  /// Lockstep: runs the VO on the pending frame once the gyro and the state reached its stamp,
+  /// or input_wait_ms of simulated time passed: the same inputs on any machine.
+  void process_when_ready() {
+    std::optional<FrameInputs> in;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!pending_) return;
+      const std::int64_t t_frame = pending_->t_ns;
+      const bool ready = newest_gyro_ns_ >= t_frame && newest_position_ns_ >= t_frame;
+      const bool waited = ctx_.clock.now_ns() - t_frame >= static_cast<std::int64_t>(options_.input_wait_ms) * 1'000'000;
+      if (!ready && !waited) return;
+      in = take_pending();
+    }
+    process(*in);
   }
 
   void work(std::stop_token stop) {
     while (!stop.stop_requested()) {
-      PendingFrame frame;
-      std::vector<std::pair<std::int64_t, Eigen::Vector3d>> gyro, positions;
+      FrameInputs in;
       {
         std::unique_lock<std::mutex> lock(mutex_);
         cv_.wait(lock, [&] { return stop.stop_requested() || pending_.has_value(); });
@@ -220,49 +259,47 @@ class VoComponent final : public runtime::Component {
           return stop.stop_requested() || (newest_gyro_ns_ >= t_frame && newest_position_ns_ >= t_frame);
         });
         if (stop.stop_requested()) break;
-        if (newest_gyro_ns_ < t_frame || newest_position_ns_ < t_frame) ++inputs_late_;
-        frame = std::move(*pending_);
-        pending_.reset();
-        gyro.assign(gyro_.begin(), gyro_.end());
-        gyro_.clear();
-        positions.assign(positions_.begin(), positions_.end());
-        positions_seen_ += positions_.size();
-        positions_.clear();
+        in = take_pending();
       }
-      std::lock_guard<std::mutex> vo_lock(vo_mutex_);
-      DirectVo& vo = *vo_;
-      for (const auto& [t, w] : gyro) {
-        if (!vo.add_gyro(t, w)) ++gyro_refused_;
-      }
-      for (const auto& [t, p] : positions) vo.add_metric_position(t, p);
-      const VoFrameResult r = vo.process_frame(frame.t_ns, frame.image_u8);
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        last_status_ = r.status;
-      }
-      if (r.status == VoStatus::kRejected) {
-        ++vo_rejected_;
-        ctx_.log.warn() << "front frame refused by the VO: " << frame_rejection_name(r.rejection);
-        continue;
-      }
-      if (r.status == VoStatus::kLost && previous_status_ != VoStatus::kLost) {
-        ++losses_;
-        ctx_.log.warn() << "tracking lost at t = " << 1e-9 * static_cast<double>(frame.t_ns) << " s ("
-                        << track_status_name(r.tracking.status) << ")";
-      }
-      previous_status_ = r.status;
-      if (vo.has_keyframe() && vo.keyframe_id() != keyframe_id_seen_) {
-        // A new keyframe is made from the frame just processed: its pose is at this stamp.
-        keyframe_id_seen_ = vo.keyframe_id();
-        keyframe_t_ns_ = frame.t_ns;
-      }
-      publish_pose(r);
-      const bool depth_due = r.is_new_keyframe ||
-                             frame.t_ns - last_depth_ns_ >= static_cast<std::int64_t>(1e9 / options_.depth_rate_hz);
-      if (vo.has_keyframe() && depth_due && r.status != VoStatus::kLost) {
-        last_depth_ns_ = frame.t_ns;
-        publish_depth(vo, r);
-      }
+      process(in);
+    }
+  }
+
+  void process(const FrameInputs& in) {
+    const PendingFrame& frame = in.frame;
+    std::lock_guard<std::mutex> vo_lock(vo_mutex_);
+    DirectVo& vo = *vo_;
+    for (const auto& [t, w] : in.gyro) {
+      if (!vo.add_gyro(t, w)) ++gyro_refused_;
+    }
+    for (const auto& [t, p] : in.positions) vo.add_metric_position(t, p);
+    const VoFrameResult r = vo.process_frame(frame.t_ns, frame.image_u8);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      last_status_ = r.status;
+    }
+    if (r.status == VoStatus::kRejected) {
+      ++vo_rejected_;
+      ctx_.log.warn() << "front frame refused by the VO: " << frame_rejection_name(r.rejection);
+      return;
+    }
+    if (r.status == VoStatus::kLost && previous_status_ != VoStatus::kLost) {
+      ++losses_;
+      ctx_.log.warn() << "tracking lost at t = " << 1e-9 * static_cast<double>(frame.t_ns) << " s ("
+                      << track_status_name(r.tracking.status) << ")";
+    }
+    previous_status_ = r.status;
+    if (vo.has_keyframe() && vo.keyframe_id() != keyframe_id_seen_) {
+      // A new keyframe is made from the frame just processed: its pose is at this stamp.
+      keyframe_id_seen_ = vo.keyframe_id();
+      keyframe_t_ns_ = frame.t_ns;
+    }
+    publish_pose(r);
+    const bool depth_due = r.is_new_keyframe ||
+                           frame.t_ns - last_depth_ns_ >= static_cast<std::int64_t>(1e9 / options_.depth_rate_hz);
+    if (vo.has_keyframe() && depth_due && r.status != VoStatus::kLost) {
+      last_depth_ns_ = frame.t_ns;
+      publish_depth(vo, r);
     }
   }
 

@@ -152,7 +152,9 @@ class MapperComponent final : public runtime::Component {
             return std::nullopt;
           });
     }
-    worker_ = std::jthread([this](std::stop_token stop) { work(stop); });
+    // Lockstep: no worker, the depth map is integrated in its callback, before the tick is
+    // acknowledged (the planner's next tick sees the map of this one).
+    if (!ctx_.lockstep) worker_ = std::jthread([this](std::stop_token stop) { work(stop); });
   }
 
   void stop() override {
@@ -268,6 +270,10 @@ class MapperComponent final : public runtime::Component {
   }
 
   void offer(PendingDepth d) {
+    if (ctx_.lockstep) {
+      integrate(std::move(d));
+      return;
+    }
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (pending_) ++dropped_busy_;
@@ -321,64 +327,72 @@ class MapperComponent final : public runtime::Component {
   }
 
   void work(std::stop_token stop) {
-    std::int64_t next_octomap_ns = 0, next_crop_ns = 0;
     while (!stop.stop_requested()) {
       PendingDepth d;
-      std::optional<Eigen::Isometry3d> T_world_cam;
-      std::string why;
-      int cam_w = 0, cam_h = 0;
       {
         std::unique_lock<std::mutex> lock(mutex_);
         cv_.wait(lock, [&] { return stop.stop_requested() || pending_.has_value(); });
         if (stop.stop_requested()) return;
         d = std::move(*pending_);
         pending_.reset();
-        cam_w = have_camera_ ? camera_width_ : 0;
-        cam_h = have_camera_ ? camera_height_ : 0;
-        const auto newest = poses_.newest_t_ns();
-        if (newest && *newest - d.frame.t_ns > seconds_to_ns(options_.max_depth_age_s)) {
-          ++stale_;
-          log_drop(std::to_string(1e-9 * static_cast<double>(*newest - d.frame.t_ns)) +
-                   " s older than the newest vehicle state (max_depth_age_s " +
-                   config::format_number(options_.max_depth_age_s) + ")");
-          continue;
-        }
-        if (last_integrated_t_ns_ && d.frame.t_ns <= *last_integrated_t_ns_) {
-          ++out_of_order_;
-          log_drop("stamp not after the last integrated one");
-          continue;
-        }
-        T_world_cam = place(d, why);
       }
-      if (!T_world_cam) {
-        ++no_pose_;
-        log_drop(why);
-        continue;
+      integrate(std::move(d));
+    }
+  }
+
+  /// Places the depth map at the vehicle's pose of its keyframe and inserts it into the three
+  /// maps, or drops it with the reason counted and logged.
+  void integrate(PendingDepth d) {
+    std::optional<Eigen::Isometry3d> T_world_cam;
+    std::string why;
+    int cam_w = 0, cam_h = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      cam_w = have_camera_ ? camera_width_ : 0;
+      cam_h = have_camera_ ? camera_height_ : 0;
+      const auto newest = poses_.newest_t_ns();
+      if (newest && *newest - d.frame.t_ns > seconds_to_ns(options_.max_depth_age_s)) {
+        ++stale_;
+        log_drop(std::to_string(1e-9 * static_cast<double>(*newest - d.frame.t_ns)) +
+                 " s older than the newest vehicle state (max_depth_age_s " +
+                 config::format_number(options_.max_depth_age_s) + ")");
+        return;
       }
-      d.frame.T_world_cam = *T_world_cam;
-      const std::string bad = check_depth_frame(d.frame, cam_w, cam_h);
-      if (!bad.empty()) {
-        ++wrong_size_;
-        log_drop(bad);
-        continue;
+      if (last_integrated_t_ns_ && d.frame.t_ns <= *last_integrated_t_ns_) {
+        ++out_of_order_;
+        log_drop("stamp not after the last integrated one");
+        return;
       }
-      const Eigen::Vector3d body_w = (*T_world_cam * options_.T_body_cam.inverse()).translation();
-      if (d.frame.t_ns >= next_crop_ns) {
-        maps_.crop_to_window(body_w);
-        next_crop_ns = d.frame.t_ns + seconds_to_ns(options_.crop_period_s);
-      }
-      maps_.insert(d.frame);
-      ++integrated_;
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        last_integrated_t_ns_ = d.frame.t_ns;
-        ++frames_integrated_;
-      }
-      publish_obstacles(d.frame, body_w, yaw_of((*T_world_cam * options_.T_body_cam.inverse()).linear()));
-      if (options_.octomap_rate_hz > 0.0 && d.frame.t_ns >= next_octomap_ns) {
-        publish_octomaps(d.frame.t_ns, body_w);
-        next_octomap_ns = d.frame.t_ns + static_cast<std::int64_t>(1e9 / options_.octomap_rate_hz);
-      }
+      T_world_cam = place(d, why);
+    }
+    if (!T_world_cam) {
+      ++no_pose_;
+      log_drop(why);
+      return;
+    }
+    d.frame.T_world_cam = *T_world_cam;
+    const std::string bad = check_depth_frame(d.frame, cam_w, cam_h);
+    if (!bad.empty()) {
+      ++wrong_size_;
+      log_drop(bad);
+      return;
+    }
+    const Eigen::Vector3d body_w = (*T_world_cam * options_.T_body_cam.inverse()).translation();
+    if (d.frame.t_ns >= next_crop_ns_) {
+      maps_.crop_to_window(body_w);
+      next_crop_ns_ = d.frame.t_ns + seconds_to_ns(options_.crop_period_s);
+    }
+    maps_.insert(d.frame);
+    ++integrated_;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      last_integrated_t_ns_ = d.frame.t_ns;
+      ++frames_integrated_;
+    }
+    publish_obstacles(d.frame, body_w, yaw_of((*T_world_cam * options_.T_body_cam.inverse()).linear()));
+    if (options_.octomap_rate_hz > 0.0 && d.frame.t_ns >= next_octomap_ns_) {
+      publish_octomaps(d.frame.t_ns, body_w);
+      next_octomap_ns_ = d.frame.t_ns + static_cast<std::int64_t>(1e9 / options_.octomap_rate_hz);
     }
   }
 
@@ -447,6 +461,7 @@ class MapperComponent final : public runtime::Component {
   int camera_width_ = 0, camera_height_ = 0;
   std::array<double, 9> camera_k_{};
   std::optional<std::int64_t> last_integrated_t_ns_;
+  std::int64_t next_octomap_ns_ = 0, next_crop_ns_ = 0;  // the integrating thread's alone
   std::uint64_t frames_integrated_ = 0;
   std::uint32_t obstacle_seq_ = 0, octomap_seq_ = 0;
   std::atomic<std::uint64_t>& integrated_;

@@ -3,10 +3,12 @@
 #include <CLI/CLI.hpp>
 #include <signal.h>
 
+#include <atomic>
 #include <cstdlib>
 #include <iostream>
 
 #include "mav_runtime/link_emulation.hpp"
+#include "mav_runtime/lockstep.hpp"
 #include "mav_runtime/process_stats.hpp"
 #include "mav_runtime/pubsub.hpp"
 #include "mav_systemPubSubTypes.h"
@@ -28,6 +30,7 @@ struct CommonFlags {
   std::string instance_name;
   std::string log_level = "info";
   bool use_sim_time = false;
+  bool lockstep = false;
   double heartbeat_period_s = 1.0;
 };
 
@@ -96,6 +99,11 @@ int run_component(int argc, char** argv, const ComponentSpec& spec) {
   app.add_option("--log-level", flags.log_level, "debug|info|warn|error")
       ->check(CLI::IsMember({"debug", "info", "warn", "error"}))->capture_default_str();
   app.add_flag("--use-sim-time", flags.use_sim_time, "follow the simulator's clock on rt/clock");
+  app.add_flag("--lockstep", flags.lockstep,
+               spec.lockstep_coordinator
+                   ? "coordinate the lockstep: every endpoint reliable, samples stamped with simulated time"
+                   : "take part in the simulator's lockstep: inputs at its ticks, every tick acknowledged (implies "
+                     "--use-sim-time)");
   app.add_option("--heartbeat-period", flags.heartbeat_period_s, "seconds between heartbeats")
       ->check(CLI::Range(0.05, 60.0))->capture_default_str();
   if (spec.add_options) spec.add_options(app);
@@ -133,27 +141,48 @@ int run_component(int argc, char** argv, const ComponentSpec& spec) {
                                   flags.transport);
     }
     popts.name = flags.vehicle_id + "/" + flags.instance_name;
+    const bool member = flags.lockstep && !spec.lockstep_coordinator;
+    if (flags.lockstep) {
+      popts.lockstep = member ? LockstepRole::kMember : LockstepRole::kCoordinator;
+      popts.lockstep_exempt_topics = lockstep_exempt_topics(flags.vehicle_id);
+    }
+    if (member) flags.use_sim_time = true;
     Participant participant(popts, log, counters);
 
     WallClock wall_clock;
     SimClock sim_clock;
     Clock& clock = flags.use_sim_time ? static_cast<Clock&>(sim_clock) : wall_clock;
+    // A member's samples belong to the tick after the one that wrote them (lockstep.hpp).
+    if (member) participant.set_source_clock([&sim_clock] { return sim_clock.now_ns() + 1; });
     Subscriber<rosgraph_msgs::msg::ClockPubSubType> clock_sub;
-    if (flags.use_sim_time) {
+    if (flags.use_sim_time && !member) {
       clock_sub = make_subscriber<rosgraph_msgs::msg::ClockPubSubType>(
           participant, topic_name(flags.vehicle_id, Stream::kClock), "state",
           [&](const rosgraph_msgs::msg::Clock& c, const ReceiveInfo&) {
             sim_clock.set_time_ns(static_cast<std::int64_t>(c.clock().sec()) * 1'000'000'000LL + c.clock().nanosec());
           });
     }
+    std::atomic<Component*> ticking{nullptr};
+    std::unique_ptr<LockstepMember> lockstep;
+    if (member) {
+      lockstep = std::make_unique<LockstepMember>(
+          participant, flags.vehicle_id, flags.instance_name, [&sim_clock](std::int64_t t) { sim_clock.set_time_ns(t); },
+          [&ticking](std::int64_t t) {
+            if (Component* c = ticking.load()) c->on_lockstep_tick(t);
+          });
+    }
 
-    ComponentContext ctx{flags.instance_name, flags.vehicle_id, config, participant, clock, log, counters};
+    ComponentContext ctx{flags.instance_name, flags.vehicle_id, config, participant, clock, log, counters, flags.lockstep};
     std::unique_ptr<Component> component = spec.create(ctx);
     HeartbeatPublisher heartbeat(ctx);
     heartbeat.publish(msg::COMPONENT_STARTING, "");
     component->start();
+    if (lockstep) {
+      ticking = component.get();
+      lockstep->start();
+    }
     log.info() << spec.name << " started on domain " << flags.domain_id << " (" << flags.transport << "), vehicle "
-               << flags.vehicle_id;
+               << flags.vehicle_id << (member ? ", lockstep member" : flags.lockstep ? ", lockstep coordinator" : "");
 
     const timespec wait{static_cast<time_t>(flags.heartbeat_period_s),
                         static_cast<long>((flags.heartbeat_period_s - static_cast<time_t>(flags.heartbeat_period_s)) * 1e9)};
@@ -172,6 +201,7 @@ int run_component(int argc, char** argv, const ComponentSpec& spec) {
       }
     }
     heartbeat.publish(msg::COMPONENT_STOPPING, "");
+    if (lockstep) lockstep->stop();  // no tick (no delivery into the component) from here on
     clock.interrupt();
     component->stop();
     component.reset();

@@ -14,9 +14,12 @@
 
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
+#include <algorithm>
+#include <deque>
 #include <map>
-#include <sstream>
 #include <mutex>
+#include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "loopback_transports.hpp"
@@ -40,16 +43,43 @@ std::int64_t wall_now_ns() {
       .count();
 }
 
+eprosima::fastrtps::Time_t to_time(std::int64_t t_ns) {
+  const std::int64_t sec = t_ns >= 0 ? t_ns / 1'000'000'000LL : -((-t_ns + 999'999'999LL) / 1'000'000'000LL);
+  return eprosima::fastrtps::Time_t(static_cast<std::int32_t>(sec), static_cast<std::uint32_t>(t_ns - sec * 1'000'000'000LL));
+}
+
+/// Lockstep endpoints may lose nothing while the simulator waits for them: reliable, a history
+/// deeper than what one step produces, no lifespan (a wall-clock expiry in simulated time).
+template <class Qos>
+void make_lockstep_safe(Qos& q) {
+  constexpr std::int32_t kDepth = 32;
+  q.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+  if (q.history().kind == dds::KEEP_LAST_HISTORY_QOS) q.history().depth = std::max(q.history().depth, kDepth);
+  q.lifespan().duration = eprosima::fastrtps::Duration_t(TIME_T_INFINITE_SECONDS, TIME_T_INFINITE_NANOSECONDS);
+  auto& limits = q.resource_limits();
+  if (limits.max_samples_per_instance > 0) limits.max_samples_per_instance = std::max(limits.max_samples_per_instance, kDepth);
+  if (limits.max_samples > 0) limits.max_samples = std::max(limits.max_samples, limits.max_samples_per_instance);
+}
+
 class WriterCoreImpl final : public detail::WriterCore {
  public:
   WriterCoreImpl(dds::Publisher* publisher, dds::DataWriter* writer, std::string topic,
-                 std::atomic<std::uint64_t>& sent, std::atomic<std::uint64_t>& refused)
-      : publisher_(publisher), writer_(writer), topic_(std::move(topic)), sent_(sent), refused_(refused) {}
+                 std::atomic<std::uint64_t>& sent, std::atomic<std::uint64_t>& refused,
+                 const std::function<std::int64_t()>* source_clock)
+      : publisher_(publisher), writer_(writer), topic_(std::move(topic)), sent_(sent), refused_(refused),
+        source_clock_(source_clock) {}
   ~WriterCoreImpl() override { publisher_->delete_datawriter(writer_); }
 
   bool write(const void* sample) override {
-    const bool ok = writer_->write(const_cast<void*>(sample));
+    bool ok = false;
+    if (source_clock_ != nullptr && *source_clock_) {
+      ok = writer_->write_w_timestamp(const_cast<void*>(sample), dds::HANDLE_NIL, to_time((*source_clock_)())) ==
+           ReturnCode_t::RETCODE_OK;
+    } else {
+      ok = writer_->write(const_cast<void*>(sample));
+    }
     (ok ? sent_ : refused_).fetch_add(1, std::memory_order_relaxed);
+    if (ok) written_.fetch_add(1, std::memory_order_relaxed);
     return ok;
   }
   std::size_t matched_readers() const override {
@@ -59,6 +89,7 @@ class WriterCoreImpl final : public detail::WriterCore {
     return static_cast<std::size_t>(std::max(0, status.current_count));
   }
   const std::string& topic() const override { return topic_; }
+  std::uint64_t written() const { return written_.load(); }
 
  private:
   dds::Publisher* publisher_;
@@ -66,14 +97,18 @@ class WriterCoreImpl final : public detail::WriterCore {
   std::string topic_;
   std::atomic<std::uint64_t>& sent_;
   std::atomic<std::uint64_t>& refused_;
+  std::atomic<std::uint64_t> written_{0};  // this writer's own, for the lockstep acknowledgement
+  const std::function<std::int64_t()>* source_clock_;
 };
 
 /// Takes every available sample, validates it and hands it to the handler. Exceptions from the
 /// handler are counted and logged: a bad sample or a bug in one callback never ends the node.
+/// A lockstep member's reader keeps the samples instead, for deliver_due() at the next tick.
 class ReaderCoreImpl final : public detail::ReaderCore, public dds::DataReaderListener {
  public:
   ReaderCoreImpl(dds::Subscriber* subscriber, dds::TopicDataType* type, std::string topic, Logger& log,
-                 Counters& counters, detail::ErasedValidator validator, detail::ErasedHandler handler)
+                 Counters& counters, detail::ErasedValidator validator, detail::ErasedHandler handler,
+                 bool deferred, const std::function<void()>* on_kept)
       : subscriber_(subscriber),
         type_(type),
         topic_(std::move(topic)),
@@ -82,7 +117,9 @@ class ReaderCoreImpl final : public detail::ReaderCore, public dds::DataReaderLi
         rejected_(counters.get(topic_ + ".rejected")),
         handler_errors_(counters.get(topic_ + ".handler_errors")),
         validator_(std::move(validator)),
-        handler_(std::move(handler)) {}
+        handler_(std::move(handler)),
+        deferred_(deferred),
+        on_kept_(on_kept) {}
 
   void attach(dds::DataReader* reader) { reader_ = reader; }
 
@@ -91,9 +128,14 @@ class ReaderCoreImpl final : public detail::ReaderCore, public dds::DataReaderLi
     reader_->set_listener(nullptr);
     subscriber_->delete_datareader(reader_);
     if (sample_ != nullptr) type_->deleteData(sample_);
+    for (const Kept& k : kept_) type_->deleteData(k.sample);
   }
 
   void on_data_available(dds::DataReader* reader) override {
+    if (deferred_) {
+      keep_available(reader);
+      return;
+    }
     // One sample buffer per reader, reused: an image's 300 kB vector keeps its capacity instead of
     // being allocated and freed per sample. Receive threads of different transports may call in
     // concurrently, hence the (normally uncontended) lock.
@@ -103,32 +145,29 @@ class ReaderCoreImpl final : public detail::ReaderCore, public dds::DataReaderLi
     dds::SampleInfo info;
     while (reader->take_next_sample(sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      if (validator_) {
-        std::optional<std::string> reason;
-        try {
-          reason = validator_(sample);
-        } catch (const std::exception& e) {
-          reason = std::string("validator threw: ") + e.what();
-        }
-        if (reason) {
-          rejected_.fetch_add(1, std::memory_order_relaxed);
-          std::uint64_t suppressed = 0;
-          if (reject_log_.allow(&suppressed)) {
-            log_.warn() << topic_ << ": rejected sample: " << *reason
-                        << (suppressed ? " (" + std::to_string(suppressed) + " more since last report)" : "");
-          }
-          continue;
-        }
+      if (!accept(sample)) {
+        taken_.fetch_add(1, std::memory_order_relaxed);
+        continue;
       }
-      received_.fetch_add(1, std::memory_order_relaxed);
-      const ReceiveInfo receive{to_ns(info.source_timestamp), wall_now_ns()};
-      try {
-        handler_(sample, receive);
-      } catch (const std::exception& e) {
-        handler_errors_.fetch_add(1, std::memory_order_relaxed);
-        std::uint64_t suppressed = 0;
-        if (error_log_.allow(&suppressed)) log_.error() << topic_ << ": handler failed: " << e.what();
-      }
+      taken_.fetch_add(1, std::memory_order_relaxed);
+      deliver(sample, ReceiveInfo{to_ns(info.source_timestamp), wall_now_ns()});
+    }
+  }
+
+  /// Lockstep member: hands the kept samples due at `tick_ns` to the handler, in arrival order.
+  void deliver_due(std::int64_t tick_ns) {
+    std::vector<Kept> due;
+    {
+      std::lock_guard<std::mutex> lock(take_mutex_);
+      auto not_due = std::stable_partition(kept_.begin(), kept_.end(), [&](const Kept& k) {
+        return lockstep_sample_due(k.info.source_t_ns, tick_ns);
+      });
+      due.assign(kept_.begin(), not_due);
+      kept_.erase(kept_.begin(), not_due);
+    }
+    for (const Kept& k : due) {
+      deliver(k.sample, k.info);
+      type_->deleteData(k.sample);
     }
   }
 
@@ -140,8 +179,70 @@ class ReaderCoreImpl final : public detail::ReaderCore, public dds::DataReaderLi
   std::uint64_t received() const override { return received_.load(); }
   std::uint64_t rejected() const override { return rejected_.load(); }
   const std::string& topic() const override { return topic_; }
+  /// Samples taken from DDS, rejected ones included: what the lockstep acknowledgement counts.
+  std::uint64_t taken() const { return taken_.load(); }
 
  private:
+  struct Kept {
+    void* sample;
+    ReceiveInfo info;
+  };
+
+  /// Lockstep member: takes every sample into its own buffer and keeps it for its tick.
+  void keep_available(dds::DataReader* reader) {
+    bool kept_any = false;
+    {
+      std::lock_guard<std::mutex> take_lock(take_mutex_);
+      dds::SampleInfo info;
+      while (true) {
+        void* sample = type_->createData();
+        if (reader->take_next_sample(sample, &info) != ReturnCode_t::RETCODE_OK) {
+          type_->deleteData(sample);
+          break;
+        }
+        if (info.valid_data && accept(sample)) {
+          kept_.push_back({sample, ReceiveInfo{to_ns(info.source_timestamp), wall_now_ns()}});
+        } else {
+          type_->deleteData(sample);
+          if (!info.valid_data) continue;
+        }
+        taken_.fetch_add(1, std::memory_order_relaxed);
+        kept_any = true;
+      }
+    }
+    if (kept_any && on_kept_ != nullptr && *on_kept_) (*on_kept_)();
+  }
+
+  /// False (counted, logged) when the validator refuses the sample.
+  bool accept(const void* sample) {
+    if (!validator_) return true;
+    std::optional<std::string> reason;
+    try {
+      reason = validator_(sample);
+    } catch (const std::exception& e) {
+      reason = std::string("validator threw: ") + e.what();
+    }
+    if (!reason) return true;
+    rejected_.fetch_add(1, std::memory_order_relaxed);
+    std::uint64_t suppressed = 0;
+    if (reject_log_.allow(&suppressed)) {
+      log_.warn() << topic_ << ": rejected sample: " << *reason
+                  << (suppressed ? " (" + std::to_string(suppressed) + " more since last report)" : "");
+    }
+    return false;
+  }
+
+  void deliver(const void* sample, const ReceiveInfo& info) {
+    received_.fetch_add(1, std::memory_order_relaxed);
+    try {
+      handler_(sample, info);
+    } catch (const std::exception& e) {
+      handler_errors_.fetch_add(1, std::memory_order_relaxed);
+      std::uint64_t suppressed = 0;
+      if (error_log_.allow(&suppressed)) log_.error() << topic_ << ": handler failed: " << e.what();
+    }
+  }
+
   dds::Subscriber* subscriber_;
   dds::DataReader* reader_ = nullptr;
   dds::TopicDataType* type_;
@@ -150,12 +251,16 @@ class ReaderCoreImpl final : public detail::ReaderCore, public dds::DataReaderLi
   std::atomic<std::uint64_t>& received_;
   std::atomic<std::uint64_t>& rejected_;
   std::atomic<std::uint64_t>& handler_errors_;
+  std::atomic<std::uint64_t> taken_{0};
   detail::ErasedValidator validator_;
   detail::ErasedHandler handler_;
   RateLimiter reject_log_;
   RateLimiter error_log_;
   std::mutex take_mutex_;
   void* sample_ = nullptr;
+  const bool deferred_;
+  const std::function<void()>* on_kept_;
+  std::vector<Kept> kept_;  // guarded by take_mutex_
 };
 
 }  // namespace
@@ -227,6 +332,18 @@ struct Participant::Impl {
   std::mutex mutex;  // guards the topic/type maps: endpoints may be created from several threads
   std::map<std::string, dds::Topic*> topics;
   std::map<std::string, std::shared_ptr<dds::TypeSupport>> types;
+  // Lockstep: the stamp of written samples, the member's "sample kept" hook, and every counted
+  // endpoint in creation order (the order a member's tick delivers in).
+  std::function<std::int64_t()> source_clock;
+  std::function<void()> on_sample_kept;
+  std::set<std::string> exempt_topics;
+  mutable std::mutex endpoints_mutex;
+  std::vector<std::weak_ptr<WriterCoreImpl>> counted_writers;
+  std::vector<std::weak_ptr<ReaderCoreImpl>> counted_readers;
+
+  bool counted(const std::string& topic) const {
+    return options.lockstep != LockstepRole::kNone && exempt_topics.count(topic) == 0;
+  }
 
   Impl(const ParticipantOptions& o, Logger& l, Counters& c) : options(o), log(l), counters(c) {}
 
@@ -269,6 +386,7 @@ Participant::Participant(const ParticipantOptions& options, Logger& log, Counter
   if (options.domain_id < 0 || options.domain_id > 230) {
     throw std::invalid_argument("domain id must be in [0, 230], got " + std::to_string(options.domain_id));
   }
+  impl_->exempt_topics.insert(options.lockstep_exempt_topics.begin(), options.lockstep_exempt_topics.end());
   impl_->qos_file = options.qos_file.empty() ? qos::default_profiles_file() : options.qos_file;
   impl_->profiles = &qos::load(impl_->qos_file);
   qos::require(impl_->qos_file, impl_->profiles->participants, "participant", options.participant_profile);
@@ -331,10 +449,20 @@ std::shared_ptr<detail::WriterCore> Participant::create_writer(std::unique_ptr<d
   qos::require(impl_->qos_file, impl_->profiles->writers, "data_writer", profile);
   dds::TopicDataType* raw_type = nullptr;
   dds::Topic* t = impl_->topic_for(topic, type, &raw_type);
-  dds::DataWriter* writer = impl_->publisher->create_datawriter_with_profile(t, profile);
+  dds::DataWriterQos wqos;
+  impl_->publisher->get_datawriter_qos_from_profile(profile, wqos);
+  if (impl_->options.lockstep != LockstepRole::kNone) make_lockstep_safe(wqos);
+  dds::DataWriter* writer = impl_->publisher->create_datawriter(t, wqos);
   if (writer == nullptr) throw std::runtime_error("cannot create a writer on " + topic + " with profile " + profile);
-  return std::make_shared<WriterCoreImpl>(impl_->publisher, writer, topic, impl_->counters.get(topic + ".sent"),
-                                          impl_->counters.get(topic + ".refused"));
+  const bool counted = impl_->counted(topic);
+  auto core = std::make_shared<WriterCoreImpl>(impl_->publisher, writer, topic, impl_->counters.get(topic + ".sent"),
+                                               impl_->counters.get(topic + ".refused"),
+                                               impl_->options.lockstep != LockstepRole::kNone ? &impl_->source_clock : nullptr);
+  if (counted) {
+    std::lock_guard<std::mutex> lock(impl_->endpoints_mutex);
+    impl_->counted_writers.push_back(core);
+  }
+  return core;
 }
 
 std::shared_ptr<detail::ReaderCore> Participant::create_reader(std::unique_ptr<dds::TopicDataType> type,
@@ -344,10 +472,19 @@ std::shared_ptr<detail::ReaderCore> Participant::create_reader(std::unique_ptr<d
   qos::require(impl_->qos_file, impl_->profiles->readers, "data_reader", profile);
   dds::TopicDataType* raw_type = nullptr;
   dds::Topic* t = impl_->topic_for(topic, type, &raw_type);
+  const bool counted = impl_->counted(topic);
+  const bool deferred = counted && impl_->options.lockstep == LockstepRole::kMember;
   auto core = std::make_shared<ReaderCoreImpl>(impl_->subscriber, raw_type, topic, impl_->log, impl_->counters,
-                                               std::move(validator), std::move(handler));
+                                               std::move(validator), std::move(handler), deferred,
+                                               deferred ? &impl_->on_sample_kept : nullptr);
   dds::DataReaderQos rqos;
   impl_->subscriber->get_datareader_qos_from_profile(profile, rqos);
+  if (impl_->options.lockstep != LockstepRole::kNone) make_lockstep_safe(rqos);
+  if (counted) {
+    // Registered before DDS can call it: a sample taken now is counted in the next ack.
+    std::lock_guard<std::mutex> lock(impl_->endpoints_mutex);
+    impl_->counted_readers.push_back(core);
+  }
   dds::DataReader* reader = impl_->subscriber->create_datareader(t, rqos, core.get(), dds::StatusMask::data_available());
   if (reader == nullptr) throw std::runtime_error("cannot create a reader on " + topic + " with profile " + profile);
   core->attach(reader);
@@ -364,6 +501,54 @@ std::shared_ptr<detail::ReaderCore> Participant::create_raw_reader(const std::st
     h(sample);
   };
   return create_reader(std::move(type), topic, profile, {}, std::move(erased));
+}
+
+void Participant::set_source_clock(std::function<std::int64_t()> now_ns) { impl_->source_clock = std::move(now_ns); }
+
+void Participant::set_lockstep_activity(std::function<void()> on_sample_kept) {
+  impl_->on_sample_kept = std::move(on_sample_kept);
+}
+
+void Participant::deliver_lockstep(std::int64_t tick_ns) {
+  std::vector<std::shared_ptr<ReaderCoreImpl>> readers;
+  {
+    std::lock_guard<std::mutex> lock(impl_->endpoints_mutex);
+    for (const auto& weak : impl_->counted_readers) {
+      if (auto r = weak.lock()) readers.push_back(std::move(r));
+    }
+  }
+  for (const auto& r : readers) r->deliver_due(tick_ns);
+}
+
+LockstepCounts Participant::lockstep_counts() const {
+  // Per topic: samples of all this participant's writers added up; a topic read by two readers
+  // counts as taken only as far as both took it. Matched: the least of any endpoint.
+  std::map<std::string, LockstepTopicCount> sent, received;
+  {
+    std::lock_guard<std::mutex> lock(impl_->endpoints_mutex);
+    for (const auto& weak : impl_->counted_writers) {
+      const auto w = weak.lock();
+      if (!w) continue;
+      const auto matched = static_cast<std::uint32_t>(w->matched_readers());
+      auto [it, fresh] = sent.try_emplace(w->topic(), LockstepTopicCount{w->topic(), 0, matched});
+      it->second.count += w->written();
+      if (!fresh) it->second.matched = std::min(it->second.matched, matched);
+    }
+    for (const auto& weak : impl_->counted_readers) {
+      const auto r = weak.lock();
+      if (!r) continue;
+      const auto matched = static_cast<std::uint32_t>(r->matched_writers());
+      auto [it, fresh] = received.try_emplace(r->topic(), LockstepTopicCount{r->topic(), r->taken(), matched});
+      if (!fresh) {
+        it->second.count = std::min(it->second.count, r->taken());
+        it->second.matched = std::min(it->second.matched, matched);
+      }
+    }
+  }
+  LockstepCounts out;
+  for (auto& [topic, c] : sent) out.sent.push_back(std::move(c));
+  for (auto& [topic, c] : received) out.received.push_back(std::move(c));
+  return out;
 }
 
 std::vector<DiscoveredTopic> Participant::discovered_topics() const { return impl_->discovery.topics(); }

@@ -34,7 +34,6 @@ struct SensorsOptions {
   world::ForestOptions world;
   SimSensorsOptions sim;                  // key `sim:` (cameras, IMU, range)
   int jpeg_quality = 80;                  // front camera also as JPEG for the video link; 0: off
-  bool lockstep = false;                  // acknowledge every truth step to a lockstep simulator
   std::string down_camera_frame_id = "cam_down";
   std::string range_frame_id = "range";
 

@@ -1,7 +1,8 @@
 // The sensors component's simulator backend: the vehicle's sensors as models fed by the
 // simulator's ground truth. For every truth sample it publishes what falls due (IMU 200 Hz,
 // range 20 Hz, front camera 15 Hz raw + JPEG + camera_info, down camera 50 Hz, true depth of
-// each front frame on the sim-only depth topic) and, in lockstep, acknowledges the step.
+// each front frame on the sim-only depth topic). In lockstep the runtime hands it each truth
+// sample at its tick and acknowledges the tick (mav_runtime/lockstep.hpp).
 #include <atomic>
 #include <cmath>
 #include <mutex>
@@ -54,7 +55,7 @@ class SimBackend final : public runtime::Component {
                     << " Hz, down " << options_.sim.down.intrinsics.width_px << "x"
                     << options_.sim.down.intrinsics.height_px << " @ " << options_.sim.down.rate_hz << " Hz, IMU @ "
                     << options_.sim.imu.rate_hz << " Hz, range @ " << options_.sim.range.rate_hz << " Hz"
-                    << (options_.lockstep ? ", lockstep" : "");
+                    << (ctx_.lockstep ? ", lockstep" : "");
   }
 
   void start() override {
@@ -71,9 +72,6 @@ class SimBackend final : public runtime::Component {
     depth_pub_ = runtime::make_publisher<sensor_msgs::msg::ImagePubSubType>(p, ctx_.topic(Stream::kTrueDepth), "bulk");
     imu_pub_ = runtime::make_publisher<sensor_msgs::msg::ImuPubSubType>(p, ctx_.topic(Stream::kImu), "sensor");
     range_pub_ = runtime::make_publisher<sensor_msgs::msg::RangePubSubType>(p, ctx_.topic(Stream::kRange), "sensor");
-    if (options_.lockstep) {
-      ack_pub_ = runtime::make_publisher<msg::StepAckPubSubType>(p, ctx_.topic(Stream::kStepAck), "state");
-    }
     truth_sub_ = runtime::make_subscriber<msg::GroundTruthPubSubType>(
         p, ctx_.topic(Stream::kGroundTruth), "truth",
         [this](const msg::GroundTruth& gt, const runtime::ReceiveInfo&) { on_truth(gt); },
@@ -93,19 +91,10 @@ class SimBackend final : public runtime::Component {
   void on_truth(const msg::GroundTruth& gt) {
     std::lock_guard<std::mutex> lock(mutex_);
     const std::int64_t t_ns = gt.header().t_ns();
-    // A lockstep simulator repeats a step nobody acknowledged yet: process each time once,
-    // acknowledge every time.
+    // Each time once: a sample can arrive twice (a restarted simulator, a best-effort repeat).
     if (t_ns > last_t_ns_) {
       last_t_ns_ = t_ns;
       publish(suite_.on_truth(to_truth(gt)));
-    }
-    if (options_.lockstep) {
-      msg::StepAck ack;
-      ack.vehicle_id(ctx_.vehicle_id);
-      ack.component_name(ctx_.instance_name);
-      ack.header().t_ns(t_ns);
-      ack.header().seq(ack_seq_++);
-      ack_pub_.publish(ack);
     }
   }
 
@@ -149,7 +138,6 @@ class SimBackend final : public runtime::Component {
   double gyro_variance_ = 0.0;
   double accel_variance_ = 0.0;
   std::int64_t last_t_ns_ = -1;
-  std::uint32_t ack_seq_ = 0;
   std::atomic<std::uint64_t>* frames_ = nullptr;
   std::atomic<std::uint64_t>* down_frames_ = nullptr;
   runtime::Publisher<sensor_msgs::msg::ImagePubSubType> image_pub_, down_pub_, depth_pub_;
@@ -157,7 +145,6 @@ class SimBackend final : public runtime::Component {
   runtime::Publisher<sensor_msgs::msg::CameraInfoPubSubType> info_pub_, down_info_pub_;
   runtime::Publisher<sensor_msgs::msg::ImuPubSubType> imu_pub_;
   runtime::Publisher<sensor_msgs::msg::RangePubSubType> range_pub_;
-  runtime::Publisher<msg::StepAckPubSubType> ack_pub_;
   runtime::Subscriber<msg::GroundTruthPubSubType> truth_sub_;
 };
 

@@ -12,6 +12,7 @@
 #include "mav_runtime/component.hpp"
 #include "mav_runtime/paths.hpp"
 #include "mav_runtime/pubsub.hpp"
+#include "mav_sim/lockstep_ledger.hpp"
 #include "mav_simPubSubTypes.h"
 #include "rosgraph_msgsPubSubTypes.h"
 #include "sim_node_options.hpp"
@@ -38,13 +39,34 @@ void copy3(Array& out, const Eigen::Vector3d& v) {
   out = {v.x(), v.y(), v.z()};
 }
 
+std::vector<LedgerTopicCount> to_ledger(const std::vector<msg::TopicCount>& counts) {
+  std::vector<LedgerTopicCount> out;
+  for (const msg::TopicCount& c : counts) out.push_back({c.topic(), c.count(), c.matched()});
+  return out;
+}
+
+std::vector<LedgerTopicCount> to_ledger(const std::vector<runtime::LockstepTopicCount>& counts) {
+  std::vector<LedgerTopicCount> out;
+  for (const runtime::LockstepTopicCount& c : counts) out.push_back({c.topic, c.count, c.matched});
+  return out;
+}
+
 class SimComponent final : public runtime::Component {
  public:
   explicit SimComponent(runtime::ComponentContext& ctx)
       : ctx_(ctx),
         options_(SimNodeOptions::from_config(ctx.config, runtime::source_dir())),
-        sim_(options_.simulation, world::generate_forest(options_.world)) {
-    for (const auto& name : options_.lockstep_components) acked_ns_[name] = -1;
+        sim_(options_.simulation, world::generate_forest(options_.world)),
+        ledger_(options_.lockstep_components, ctx.instance_name) {
+    if ((options_.mode == "lockstep") != ctx.lockstep) {
+      throw config::ConfigError(ctx.config.file(), "mode",
+                                ctx.lockstep ? "lockstep (this process runs with --lockstep)"
+                                             : "realtime (mode lockstep needs --lockstep on the sim and on every "
+                                               "component of the loop)",
+                                options_.mode);
+    }
+    // Lockstep: the truth of step t (and what happened on the way to it) belongs before tick t.
+    if (ctx.lockstep) ctx.participant.set_source_clock([this] { return stamp_ns_.load(); });
     contacts_ = &ctx.counters.get("contacts");
     interventions_ = &ctx.counters.get("interventions");
     steps_ = &ctx.counters.get("truth_steps");
@@ -69,10 +91,6 @@ class SimComponent final : public runtime::Component {
             std::lock_guard<std::mutex> lock(sim_mutex_);
             sim_.submit_command(to_setpoint(c));
           }
-          {
-            std::lock_guard<std::mutex> lock(ack_mutex_);
-            ++commands_applied_;
-          }
           ack_cv_.notify_all();
         },
         [this](const msg::AttitudeCommand& c) -> std::optional<std::string> {
@@ -84,13 +102,13 @@ class SimComponent final : public runtime::Component {
       acks_ = runtime::make_subscriber<msg::StepAckPubSubType>(
           ctx_.participant, ctx_.topic(runtime::Stream::kStepAck), "state",
           [this](const msg::StepAck& a, const runtime::ReceiveInfo&) {
+            LedgerEntry entry;
+            entry.tick_ns = a.header().t_ns();
+            entry.sent = to_ledger(a.sent());
+            entry.received = to_ledger(a.received());
             {
               std::lock_guard<std::mutex> lock(ack_mutex_);
-              auto it = acked_ns_.find(a.component_name());
-              if (it == acked_ns_.end()) return;  // not a component this sim waits for
-              it->second = std::max(it->second, a.header().t_ns());
-              auto& sent = commands_sent_[a.component_name()];
-              sent = std::max(sent, a.commands_sent());
+              ledger_.update(a.component_name(), entry);  // not a component this sim waits for: ignored
             }
             ack_cv_.notify_all();
           });
@@ -113,7 +131,7 @@ class SimComponent final : public runtime::Component {
   }
 
  private:
-  void publish(const TruthSample& t) {
+  void publish_truth(const TruthSample& t) {
     msg::GroundTruth gt;
     gt.vehicle_id(ctx_.vehicle_id);
     gt.header().t_ns(t.t_ns);
@@ -128,11 +146,14 @@ class SimComponent final : public runtime::Component {
     gt.in_contact(t.in_contact);
     gt.pilot_in_control(t.pilot_in_control);
     truth_pub_.publish(gt);
-    rosgraph_msgs::msg::Clock clock;
-    clock.clock().sec(static_cast<std::int32_t>(t.t_ns / 1'000'000'000LL));
-    clock.clock().nanosec(static_cast<std::uint32_t>(t.t_ns % 1'000'000'000LL));
-    clock_pub_.publish(clock);
     steps_->fetch_add(1, std::memory_order_relaxed);
+  }
+
+  void publish_clock(std::int64_t t_ns) {
+    rosgraph_msgs::msg::Clock clock;
+    clock.clock().sec(static_cast<std::int32_t>(t_ns / 1'000'000'000LL));
+    clock.clock().nanosec(static_cast<std::uint32_t>(t_ns % 1'000'000'000LL));
+    clock_pub_.publish(clock);
   }
 
   void publish_interventions(const std::vector<InterventionEvent>& events, double total_autonomous_m) {
@@ -180,36 +201,38 @@ class SimComponent final : public runtime::Component {
     }
   }
 
-  /// Lockstep: blocks until every listed component acknowledged step t_ns, republishing the step
-  /// every second so a component that (re)joins late still gets it. False when stopping.
-  bool wait_for_acks(std::int64_t t_ns, const TruthSample& truth, std::stop_token& stop) {
+  /// Lockstep: blocks until the ledger says the step at t_ns is finished (t_ns < 0: nothing in
+  /// flight), republishing the clock every second so a member that missed it runs its tick.
+  /// False when stopping.
+  bool wait_for_members(std::int64_t t_ns, std::stop_token& stop) {
     const auto start = std::chrono::steady_clock::now();
     auto last_publish = start;
     std::unique_lock<std::mutex> lock(ack_mutex_);
     while (!stop.stop_requested()) {
-      std::string late;
-      for (const auto& [name, acked] : acked_ns_) {
-        if (acked < t_ns) late += (late.empty() ? "" : ", ") + name;
-      }
-      // Commands announced by the acks must have arrived too (rejected ones count: they arrived).
-      std::uint64_t announced = 0;
-      for (const auto& [name, sent] : commands_sent_) announced += sent;
-      if (late.empty() && commands_applied_ + commands_.rejected() < announced) late = "announced commands";
+      LedgerEntry own;
+      const runtime::LockstepCounts counts = ctx_.participant.lockstep_counts();
+      own.sent = to_ledger(counts.sent);
+      own.received = to_ledger(counts.received);
+      ledger_.set_coordinator(own);
+      const std::string late = ledger_.waiting_for(t_ns);
       if (late.empty()) {
         waiting_for_.clear();
         return true;
       }
       const auto now = std::chrono::steady_clock::now();
-      if (now - start > std::chrono::duration<double>(options_.lockstep_warn_after_s)) waiting_for_ = late;
-      if (now - last_publish > std::chrono::seconds(1)) {
+      if (now - start > std::chrono::duration<double>(options_.lockstep_warn_after_s)) {
+        if (waiting_for_ != late) ctx_.log.warn() << "lockstep: waiting for " << late;
+        waiting_for_ = late;
+      }
+      if (t_ns >= 0 && now - last_publish > std::chrono::seconds(1)) {
         last_publish = now;
         lock.unlock();
-        publish(truth);
-        if (waiting_for_ == late) ctx_.log.warn() << "lockstep: waiting for " << late << " at t = " << 1e-9 * t_ns << " s";
+        publish_clock(t_ns);
         lock.lock();
         continue;
       }
-      ack_cv_.wait_for(lock, std::chrono::milliseconds(100));
+      // Commands wake this too (they count); 20 ms bounds the wait on anything else.
+      ack_cv_.wait_for(lock, std::chrono::milliseconds(20));
     }
     return false;
   }
@@ -223,9 +246,16 @@ class SimComponent final : public runtime::Component {
       std::lock_guard<std::mutex> lock(sim_mutex_);
       truth = sim_.truth();
     }
-    publish(truth);
+    stamp_ns_ = truth.t_ns;
+    // Lockstep: every member heard and matched before the first sample, which would otherwise
+    // be lost to a reader that matched later (volatile durability) and waited for for ever.
+    if (lockstep && !wait_for_members(-1, stop)) return;
+    publish_truth(truth);
+    if (lockstep && !wait_for_members(-1, stop)) return;
+    publish_clock(truth.t_ns);
     while (!stop.stop_requested()) {
-      if (lockstep && !wait_for_acks(truth.t_ns, truth, stop)) break;
+      // Lockstep: every member finished the tick (the controller's command arrived).
+      if (lockstep && !wait_for_members(truth.t_ns, stop)) break;
       if (options_.duration_s > 0 && 1e-9 * truth.t_ns >= options_.duration_s) break;
       std::vector<ContactEvent> contacts;
       std::vector<InterventionEvent> interventions;
@@ -242,9 +272,13 @@ class SimComponent final : public runtime::Component {
                                           std::chrono::duration<double>(1e-9 * truth.t_ns / options_.real_time_factor));
         std::this_thread::sleep_until(due);
       }
-      publish(truth);
+      stamp_ns_ = truth.t_ns;
+      publish_truth(truth);
       publish_contacts(contacts);
       publish_interventions(interventions, autonomous_m);
+      // Lockstep: the truth reached the sensors before its tick starts.
+      if (lockstep && !wait_for_members(-1, stop)) break;
+      publish_clock(truth.t_ns);
       const auto now = std::chrono::steady_clock::now();
       if (now - last_progress > std::chrono::seconds(5)) {
         last_progress = now;
@@ -267,10 +301,9 @@ class SimComponent final : public runtime::Component {
   Simulation sim_;
   mutable std::mutex ack_mutex_;
   std::condition_variable ack_cv_;
-  std::map<std::string, std::int64_t> acked_ns_;
-  std::map<std::string, std::uint32_t> commands_sent_;
-  std::uint64_t commands_applied_ = 0;  // handed to the autopilot (guarded by ack_mutex_)
-  std::string waiting_for_;
+  LockstepLedger ledger_;          // guarded by ack_mutex_
+  std::string waiting_for_;        // guarded by ack_mutex_
+  std::atomic<std::int64_t> stamp_ns_{0};  // lockstep: the step the samples being written belong to
   runtime::Publisher<msg::GroundTruthPubSubType> truth_pub_;
   runtime::Publisher<rosgraph_msgs::msg::ClockPubSubType> clock_pub_;
   runtime::Publisher<msg::CollisionEventPubSubType> collision_pub_;
@@ -295,6 +328,7 @@ int main(int argc, char** argv) {
   mav::runtime::ComponentSpec spec;
   spec.name = "sim";
   spec.summary = "mav_sim: forest world, wind and quad-rotor physics; ground truth, clock, contacts";
+  spec.lockstep_coordinator = true;
   spec.create = [](mav::runtime::ComponentContext& ctx) -> std::unique_ptr<mav::runtime::Component> {
     return std::make_unique<mav::sim::SimComponent>(ctx);
   };

@@ -45,6 +45,9 @@ struct FlightWatch::State {
   bool have_pos = false;
   Result r;
   evaluation::SimWallMap sim_wall{10.0};
+  // Simulated time against this process's wall clock at reception: the real-time factor even
+  // when the source stamps are simulated time (lockstep).
+  evaluation::SimWallMap sim_received{10.0};
   evaluation::PipelineLatency latency;
   FlightFrames frames;
   // Truth (t, x, y, yaw) of the last seconds, to compare the state estimate at its own stamp.
@@ -89,6 +92,7 @@ FlightWatch::FlightWatch(runtime::Participant& participant, const std::string& v
         }
         s.t_ns = g.header().t_ns();
         s.sim_wall.add(g.header().t_ns(), info.source_t_ns);
+        s.sim_received.add(g.header().t_ns(), info.receive_t_ns);
         if (s.have_pos) {
           const double step = (xy - s.r.last_xy).norm();
           s.r.progress.distance_m += step;
@@ -97,6 +101,10 @@ FlightWatch::FlightWatch(runtime::Participant& participant, const std::string& v
         if (s.r.path.empty() || (xy - s.r.path.back()).norm() >= 0.25) s.r.path.push_back(xy);
         const auto& q = g.quat_w_b();  // (x, y, z, w)
         const double yaw = sim::yaw_of(Eigen::Quaterniond(q[3], q[0], q[1], q[2]));
+        if (g.header().t_ns() % 100'000'000 == 0) {
+          s.r.truth_10hz.push_back({1e-9 * static_cast<double>(g.header().t_ns()), g.pos_w_m()[0], g.pos_w_m()[1],
+                                    g.pos_w_m()[2], yaw, g.pilot_in_control()});
+        }
         if (!s.truth_origin_xy) s.truth_origin_xy = xy;
         s.recent_truth.push_back({1e-9 * static_cast<double>(g.header().t_ns()), xy.x(), xy.y(), yaw});
         while (s.recent_truth.size() > 1000) s.recent_truth.pop_front();  // 5 s at 200 Hz
@@ -231,7 +239,7 @@ FlightWatch::Result FlightWatch::finish() {
   Result r = std::move(s.r);
   r.progress = p;
   r.pipeline = s.latency.figures(1.0);
-  r.realtime_factor = s.sim_wall.realtime_factor();
+  r.realtime_factor = s.sim_received.realtime_factor();
   r.frames = s.frames.frames();
   return r;
 }

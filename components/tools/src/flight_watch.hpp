@@ -75,6 +75,12 @@ class FlightWatch {
     FlightProgress progress;
     Eigen::Vector2d first_xy = Eigen::Vector2d::Zero(), last_xy = Eigen::Vector2d::Zero();
     std::vector<Eigen::Vector2d> path;  ///< every 0.25 m
+    /// The true pose every 0.1 s of simulated time: (t s, x, y, z m, yaw rad, pilot in control).
+    struct PathSample {
+      double t_s, x_m, y_m, z_m, yaw_rad;
+      bool pilot;
+    };
+    std::vector<PathSample> truth_10hz;
     std::vector<FlightIntervention> interventions;
     std::vector<FlightContact> contacts;
     std::map<std::string, ComponentHealth> health;

@@ -99,6 +99,25 @@ FlightFiles write_flight_files(const MissionSpec& m, const std::string& src, con
     deploy["link"] = transport.link;
     for (auto host : deploy["hosts"]) host.second.remove("transport");
   }
+  if (transport.lockstep) {
+    // Every component but the monitor (a viewer) in the loop. None restarts: a restarted member
+    // starts its sample counts at zero, and the simulator would wait for it for ever.
+    YAML::Node members(YAML::NodeType::Sequence);
+    for (auto host : deploy["hosts"]) {
+      for (auto c : host.second["components"]) {
+        const std::string name = c["component"].as<std::string>();
+        if (name == "monitor") continue;
+        c["args"].push_back("--lockstep");
+        c["restart"] = "never";
+        c.remove("max_restarts");
+        if (name != "sim") members.push_back(c["name"].as<std::string>());
+      }
+    }
+    members.SetStyle(YAML::EmitterStyle::Flow);
+    sim["mode"] = "lockstep";
+    sim["lockstep_components"] = members;
+    f.sim = save(sim, out_dir + "/sim.yaml", why + ", lockstep");
+  }
   // Every config the flight uses is copied into its folder and flown from there: the folder
   // records exactly what flew, and editing config/ during a campaign changes no later flight.
   const std::string qos = transport.qos_file.empty() ? deploy["qos"].as<std::string>()

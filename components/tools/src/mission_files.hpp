@@ -21,6 +21,9 @@ struct FlightTransport {
   std::string transport;  ///< shm | udp | tcp | lossy-udp (the launcher checks it)
   std::string qos_file;   ///< Fast DDS XML profiles
   std::string link;       ///< link emulation spec (mav_runtime/link_emulation.hpp): every host on lossy-udp
+  /// The simulator in lockstep with every flight component (mav_runtime/lockstep.hpp): the same
+  /// seed gives the same flight on any machine.
+  bool lockstep = false;
 };
 
 /// Throws std::runtime_error naming the file when one cannot be read or written.

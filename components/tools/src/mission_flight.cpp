@@ -40,7 +40,6 @@ namespace {
 struct MissionFlightFlags {
   MissionFlightRequest request;
   bool json = false;
-  bool lockstep = false;
   bool realtime = true;
 };
 
@@ -103,7 +102,8 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   MissionFlightOutcome outcome;
   outcome.out_dir = req.out.empty() ? "/tmp/mav_flight_" + std::to_string(::getpid()) : req.out;
   const std::string& out = outcome.out_dir;
-  const FlightFiles files = write_flight_files(m, src, out, domain, {req.transport, req.qos_file, req.link});
+  const FlightFiles files =
+      write_flight_files(m, src, out, domain, {req.transport, req.qos_file, req.link, req.lockstep});
 
   const launch::DeployPaths paths{src, runtime::executable_dir()};
   const launch::DeployFile deploy = launch::load_deploy_file(files.deploy, paths);
@@ -120,7 +120,8 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   }
   launch::SupervisorOptions so;
   so.handle_signals = req.handle_signals;
-  so.duration_s = m.effective_time_limit_s() + 60.0;  // a backstop: the harness stops it earlier
+  // A backstop: the harness stops it earlier. Lockstep runs as fast as the slowest component.
+  so.duration_s = req.lockstep ? 20.0 * m.effective_time_limit_s() + 120.0 : m.effective_time_limit_s() + 60.0;
   auto log = std::make_shared<std::ofstream>(out + "/flight.log");
   auto log_mutex = std::make_shared<std::mutex>();
   launch::Supervisor supervisor(std::move(processes), so, [log, log_mutex](std::string_view line) {
@@ -139,7 +140,7 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   std::cerr << "mission " << m.file << ": mode " << m.mode << ", " << m.distance_m << " m at " << m.speed_mps
             << " m/s toward (" << m.goal_w_m.x() << ", " << m.goal_w_m.y() << "), seed "
             << (m.seed ? std::to_string(*m.seed) : std::string("of the world file")) << ", domain " << domain
-            << "; files and log in " << out << "\n";
+            << (req.lockstep ? ", lockstep" : ", realtime") << "; files and log in " << out << "\n";
   std::atomic<bool> supervisor_done{false};
   int supervisor_rc = 0;
   std::thread runner([&] {
@@ -149,6 +150,7 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   const auto wall_start = std::chrono::steady_clock::now();
   std::string end_reason;
   double last_print_s = -1e9;
+  double last_sim_s = -1.0, last_advance_wall_s = 0.0;
   while (true) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     if (supervisor_done) {
@@ -174,6 +176,15 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
       end_reason = "no ground truth from the simulator within 60 s";
       break;
     }
+    if (p.sim_s > last_sim_s) {
+      last_sim_s = p.sim_s;
+      last_advance_wall_s = wall_s;
+    } else if (p.have_truth && wall_s - last_advance_wall_s > 60.0) {
+      // A lockstep simulator waits for a component that will not finish its tick (its heartbeat
+      // names it: the monitor's and flight.log's "lockstep: waiting for").
+      end_reason = "the simulation stopped advancing for 60 s (see " + out + "/flight.log)";
+      break;
+    }
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   FlightWatch::Result r = watch.finish();
@@ -192,6 +203,7 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
                            {"seed", m.seed ? nlohmann::json(*m.seed) : nlohmann::json(nullptr)},
                            {"speed_mps", m.speed_mps},
                            {"wind", m.wind},
+                           {"timing", req.lockstep ? "lockstep" : "realtime"},
                            {"end", end_reason},
                            {"distance_m", p.distance_m},
                            {"autonomous_distance_m", p.autonomous_m},
@@ -285,6 +297,22 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
     std::ofstream(tmp) << j.dump(2) << "\n";
     std::filesystem::rename(tmp, path);
   }
+  {
+    // The flown path for plots and for comparing flights (two lockstep flights of one seed
+    // give the same file, up to where the shorter one stopped).
+    const std::string path = out + "/path.csv", tmp = path + ".tmp";
+    {
+      std::ofstream csv(tmp);
+      csv << "t_s,x_m,y_m,z_m,yaw_rad,pilot_in_control\n";
+      char line[160];
+      for (const auto& q : r.truth_10hz) {
+        std::snprintf(line, sizeof line, "%.1f,%.6f,%.6f,%.6f,%.6f,%d\n", q.t_s, q.x_m, q.y_m, q.z_m, q.yaw_rad,
+                      q.pilot ? 1 : 0);
+        csv << line;
+      }
+    }
+    std::filesystem::rename(tmp, path);
+  }
   try {
     write_top_down(files.world, r, out + "/topdown.png");
   } catch (const std::exception& e) {
@@ -344,8 +372,11 @@ void add_fly_mission_options(CLI::App& fly) {
   fly.add_option("--mode", r.mode, "Fig. 9 mode")->check(CLI::IsMember({"multi", "single", "reactive", "oracle"}));
   fly.add_option("--speed", r.speed_mps, "commanded speed, m/s")->check(CLI::Range(0.2, 1.5));
   fly.add_option("--distance", r.distance_m, "stop after this distance, m")->check(CLI::Range(1.0, 1e6));
-  fly.add_flag("--realtime", flags->realtime, "simulator paced by the wall clock (the default)");
-  fly.add_flag("--lockstep", flags->lockstep, "simulator waits for every component (not available yet)");
+  auto* realtime = fly.add_flag("--realtime", flags->realtime, "simulator paced by the wall clock (the default)");
+  fly.add_flag("--lockstep", r.lockstep,
+               "simulator waits for every component at every step: the same seed gives the same flight on any "
+               "machine (latencies in simulated time)")
+      ->excludes(realtime);
   fly.add_option("--out", r.out, "output folder (default /tmp/mav_flight_<pid>)");
   fly.add_option("--domain", r.domain, "DDS domain (default: derived from the process id)")->check(CLI::Range(0, 230));
   fly.add_option("--transport", r.transport, "every host's transport (default: the deploy file's, shm)")
@@ -360,11 +391,6 @@ void add_fly_mission_options(CLI::App& fly) {
   fly.callback([flags, &fly] {
     if (fly.get_subcommands().empty() && flags->request.mission.empty()) throw CLI::CallForHelp();
     if (flags->request.mission.empty()) return;
-    if (flags->lockstep) {
-      std::cerr << "mav fly: --lockstep is not available yet: the flight software is not in the simulator's lockstep "
-                   "loop (docs/architecture.md, 'Simulated time and lockstep'); fly --realtime\n";
-      throw CLI::RuntimeError(2);
-    }
     const MissionFlightOutcome o = fly_mission(flags->request);
     if (flags->request.dry_run) return;
     if (flags->json) {

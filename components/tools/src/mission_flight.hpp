@@ -21,6 +21,7 @@ struct MissionFlightRequest {
   bool progress = true;                ///< a progress line every 5 s on stderr
   bool handle_signals = true;          ///< Ctrl-C stops the flight (and writes what was flown)
   bool dry_run = false;                ///< write the flight's files and print its command lines only
+  bool lockstep = false;               ///< the simulator waits for every component at every step
 };
 
 struct MissionFlightOutcome {

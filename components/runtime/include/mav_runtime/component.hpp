@@ -28,6 +28,9 @@ struct ComponentContext {
   Clock& clock;
   Logger& log;
   Counters& counters;
+  /// Started with --lockstep: the simulator waits for this component at every step, inputs
+  /// arrive at ticks (lockstep.hpp), and work must be done before the callback returns.
+  bool lockstep = false;
 
   std::string topic(Stream stream) const { return topic_name(vehicle_id, stream); }
 };
@@ -47,6 +50,9 @@ class Component {
   virtual Health health() const { return {}; }
   /// True when the component's job is done (playback at its end) and the process may exit.
   virtual bool finished() const { return false; }
+  /// Lockstep: runs at every tick after the tick's samples were delivered (a controller's
+  /// control step); the tick is acknowledged when it returns.
+  virtual void on_lockstep_tick(std::int64_t /*t_ns*/) {}
 };
 
 struct ComponentSpec {
@@ -55,6 +61,8 @@ struct ComponentSpec {
   /// Adds component-specific flags; values are read by `create` through captured variables.
   std::function<void(CLI::App&)> add_options;
   std::function<std::unique_ptr<Component>(ComponentContext&)> create;
+  /// The simulator: with --lockstep it coordinates (stamps its samples itself, defers nothing).
+  bool lockstep_coordinator = false;
 };
 
 /// The whole main() of a component executable. Exit status: 0 clean stop, 2 bad command line or

@@ -14,6 +14,7 @@
 
 #include "mav_runtime/counters.hpp"
 #include "mav_runtime/link_emulation.hpp"
+#include "mav_runtime/lockstep.hpp"
 #include "mav_runtime/log.hpp"
 #include "mav_runtime/transport.hpp"
 
@@ -35,6 +36,11 @@ struct ParticipantOptions {
   /// lossy-udp: what the radio link does to this participant's datagrams to the other side of
   /// the link (the base station for vehicle and sim hosts, and the reverse). Ignored otherwise.
   LinkEmulationOptions link;
+  /// Lockstep (lockstep.hpp): every endpoint reliable and deep enough that nothing is lost or
+  /// overwritten while the simulator waits; a member keeps what it takes for its next tick.
+  LockstepRole lockstep = LockstepRole::kNone;
+  /// Lockstep: topics neither counted nor deferred (the clock, the acks, the heartbeat).
+  std::vector<std::string> lockstep_exempt_topics;
 };
 
 /// When a sample was written (source clock) and taken here (local wall clock), in ns.
@@ -114,6 +120,17 @@ class Participant {
   std::shared_ptr<detail::ReaderCore> create_raw_reader(const std::string& type_name, bool keyed,
                                                         const std::string& topic, const std::string& profile,
                                                         std::function<void(const RawSample&)> handler);
+
+  /// Lockstep: the simulated time each written sample is stamped with (a member: its tick + 1 ns;
+  /// the coordinator: the step its truth belongs to). Unset: Fast DDS stamps the wall clock.
+  void set_source_clock(std::function<std::int64_t()> now_ns);
+  /// Lockstep member: hands every kept sample due at `tick_ns` (lockstep_sample_due) to its
+  /// callback, reader by reader in creation order, each reader's samples in arrival order.
+  void deliver_lockstep(std::int64_t tick_ns);
+  /// Lockstep: written/taken counts of every counted endpoint, for the step acknowledgement.
+  LockstepCounts lockstep_counts() const;
+  /// Lockstep member: called (on a DDS thread) after a sample was taken and kept.
+  void set_lockstep_activity(std::function<void()> on_sample_kept);
 
   /// Topics other participants on this domain announced so far.
   std::vector<DiscoveredTopic> discovered_topics() const;
