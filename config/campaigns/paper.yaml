@@ -10,3 +10,4 @@ modes: [multi, single, reactive, oracle]
 seeds: [101, 102, 103]
 distance_per_flight_m: 350
 min_distance_per_cell_m: 1000
+timing: lockstep             # the same flights however loaded the machine is (realtime: paced by the wall clock)

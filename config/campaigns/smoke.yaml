@@ -7,3 +7,4 @@ modes: [multi, reactive]
 seeds: [201, 202]
 distance_per_flight_m: 40
 min_distance_per_cell_m: 80
+timing: lockstep             # the same flights however loaded the machine is (realtime: paced by the wall clock)

@@ -1,8 +1,9 @@
-# sim in lockstep with the sensors: the same seeds give the same flight on any machine.
+# sim in lockstep with the whole flight software (deploy/all_in_one_lockstep.yaml): the same
+# seeds give the same flight on any machine, however slow.
 world: config/world/forest_high.yaml
 mode: lockstep               # advance only when every lockstep component finished the step
 real_time_factor: 1.0
-lockstep_components: [sensors]
+lockstep_components: [sensors, state_estimator, controller, direct_vo, mapper, planner]
 duration_s: 0                # 0: run until stopped
 simulation:
   physics_rate_hz: 1000      # rigid-body integration

@@ -1,22 +1,39 @@
-// End to end: `mav fly --mission` flies the whole system — sim, sensors, state estimator,
-// controller, direct VO, mapper, planner, monitor, each its own process over DDS — for 30 m
-// through the low-density forest in gusty wind (realtime), and the vehicle makes progress toward
+// End to end: `mav fly --mission --lockstep` flies the whole system — sim, sensors, state
+// estimator, controller, direct VO, mapper, planner, monitor, each its own process over DDS —
+// for 30 m through the low-density forest in gusty wind, and the vehicle makes progress toward
 // the goal with at most one intervention of the simulator's safety pilot. The harness's own
 // outputs (summary, report page, pictures, per-stage pipeline records, the flight's deploy
-// file) are checked too.
+// file) are checked too. Flown twice: in lockstep the same seed gives the same flight, pose for
+// pose, however loaded the machine is.
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "process.hpp"
 
-TEST(MissionFlight, ThirtyMetresThroughTheLowDensityForest) {
+namespace {
+
+std::vector<std::string> lines_of(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+mav::test::RunResult fly(const std::string& out) {
   const std::string src = std::getenv("MAV_SOURCE_DIR") ? std::getenv("MAV_SOURCE_DIR") : ".";
-  const std::string out = ::testing::TempDir() + "/mission_flight_" + std::to_string(::getpid());
   std::filesystem::remove_all(out);
-  const auto r = mav::test::run_command(mav::test::bin_dir() + "/mav fly --mission " + src +
-                                        "/config/missions/demo.yaml --distance 30 --seed 1 --out " + out + " --json");
+  return mav::test::run_command(mav::test::bin_dir() + "/mav fly --mission " + src +
+                                "/config/missions/demo.yaml --lockstep --distance 30 --seed 1 --out " + out + " --json");
+}
+
+}  // namespace
+
+TEST(MissionFlight, ThirtyMetresThroughTheLowDensityForestInLockstepTwice) {
+  const std::string out = ::testing::TempDir() + "/mission_flight_" + std::to_string(::getpid());
+  const auto r = fly(out);
   ASSERT_EQ(r.exit_code, 0) << r.err << "\n" << mav::test::slurp(out + "/flight.log");
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["end"], "distance reached") << r.out;
@@ -44,4 +61,17 @@ TEST(MissionFlight, ThirtyMetresThroughTheLowDensityForest) {
   // The state estimate the planner flies in stays near the truth over the flight.
   EXPECT_GT(j["estimate_drift"]["samples"].get<int>(), 10);
   EXPECT_LT(j["estimate_drift"]["max_position_error_m"].get<double>(), 3.0) << j["estimate_drift"].dump();
+  EXPECT_EQ(j["timing"], "lockstep");
+
+  // The same seed again: the same flight. The harness stops each when it sees the distance
+  // reached, a moment apart; up to there every 0.1 s pose is the same to the last printed digit.
+  const std::string again = out + "_again";
+  const auto r2 = fly(again);
+  ASSERT_EQ(r2.exit_code, 0) << r2.err << "\n" << mav::test::slurp(again + "/flight.log");
+  const nlohmann::json j2 = nlohmann::json::parse(r2.out);
+  EXPECT_EQ(j2["interventions"], j["interventions"]);
+  const auto a = lines_of(out + "/path.csv"), b = lines_of(again + "/path.csv");
+  const std::size_t n = std::min(a.size(), b.size());
+  ASSERT_GT(n, 150u) << "path.csv: " << a.size() << " and " << b.size() << " lines";  // 15 s of flight
+  for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(a[i], b[i]) << "the flights diverge at line " << i + 1;
 }

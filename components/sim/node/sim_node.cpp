@@ -126,7 +126,7 @@ class SimComponent final : public runtime::Component {
 
   runtime::Health health() const override {
     std::lock_guard<std::mutex> lock(ack_mutex_);
-    if (!waiting_for_.empty()) return {true, "lockstep waiting for " + waiting_for_};
+    if (!waiting_for_.empty()) return {true, "lockstep: waiting: " + waiting_for_};
     return {};
   }
 
@@ -221,7 +221,7 @@ class SimComponent final : public runtime::Component {
       }
       const auto now = std::chrono::steady_clock::now();
       if (now - start > std::chrono::duration<double>(options_.lockstep_warn_after_s)) {
-        if (waiting_for_ != late) ctx_.log.warn() << "lockstep: waiting for " << late;
+        if (waiting_for_ != late) ctx_.log.warn() << "lockstep: waiting: " << late;
         waiting_for_ = late;
       }
       if (t_ns >= 0 && now - last_publish > std::chrono::seconds(1)) {

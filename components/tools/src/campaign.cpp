@@ -9,7 +9,8 @@ namespace mav::tools {
 
 CampaignSpec CampaignSpec::load(const std::string& path, const std::string& source_dir) {
   const config::Node n = config::Node::load_file(path);
-  n.reject_unknown_keys({"densities", "modes", "seeds", "distance_per_flight_m", "min_distance_per_cell_m", "speed_mps"});
+  n.reject_unknown_keys({"densities", "modes", "seeds", "distance_per_flight_m", "min_distance_per_cell_m", "speed_mps",
+                        "timing"});
   CampaignSpec c;
   c.file = path;
   const config::Node d = n.child("densities");
@@ -43,6 +44,7 @@ CampaignSpec CampaignSpec::load(const std::string& path, const std::string& sour
   c.distance_per_flight_m = n.get_double("distance_per_flight_m", c.distance_per_flight_m, {1.0, 1e6});
   c.min_distance_per_cell_m = n.get_double("min_distance_per_cell_m", c.min_distance_per_cell_m, {0.0, 1e7});
   if (n.has("speed_mps")) c.speed_mps = n.get_double("speed_mps", 1.5, {0.2, 3.0});
+  c.lockstep = n.get_enum("timing", c.lockstep ? "lockstep" : "realtime", {"lockstep", "realtime"}) == "lockstep";
   if (c.distance_per_flight_m * static_cast<double>(c.seeds.size()) < c.min_distance_per_cell_m) {
     n.fail("seeds", "enough seeds that seeds x distance_per_flight_m reaches min_distance_per_cell_m (" +
                         config::format_number(c.min_distance_per_cell_m) + " m)",

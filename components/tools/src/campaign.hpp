@@ -23,9 +23,12 @@ struct CampaignSpec {
   double distance_per_flight_m = 350.0;  ///< the forest is 420 m long: one crossing per flight
   double min_distance_per_cell_m = 1000.0;
   std::optional<double> speed_mps;      ///< instead of the missions'
+  /// Key timing: lockstep (the default: the same flights on a loaded machine as on an idle one)
+  /// or realtime.
+  bool lockstep = true;
 
   /// Keys densities (map name -> mission file), modes, seeds, distance_per_flight_m,
-  /// min_distance_per_cell_m, speed_mps; unknown keys refused; seeds x distance must reach the
+  /// min_distance_per_cell_m, speed_mps, timing; unknown keys refused; seeds x distance must reach the
   /// minimum per cell. Throws config::ConfigError naming file, key and what was expected.
   static CampaignSpec load(const std::string& path, const std::string& source_dir);
 };

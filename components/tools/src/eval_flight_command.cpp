@@ -173,6 +173,7 @@ int run_eval_flight(const EvalFlightFlags& f) {
         r.mode = mode;
         r.speed_mps = spec.speed_mps;
         r.distance_m = spec.distance_per_flight_m;
+        r.lockstep = spec.lockstep;
         r.out = dir;
         // A domain of its own per flight: nothing of the previous flight (a participant still
         // within its lease) is discovered by the next.

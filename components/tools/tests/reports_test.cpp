@@ -41,6 +41,9 @@ TEST(CampaignSpec, LoadsDensitiesModesSeedsAndRefusesTooLittleDistance) {
   EXPECT_EQ(c.modes, (std::vector<std::string>{"multi", "oracle"}));
   EXPECT_EQ(c.seeds, (std::vector<int>{5, 6, 7}));
   EXPECT_FALSE(c.speed_mps);
+  EXPECT_TRUE(c.lockstep);  // the default: flights that do not depend on the machine's load
+  EXPECT_FALSE(CampaignSpec::load(write(d + "/rt.yaml", "densities: {low: m.yaml}\nseeds: [1, 2, 3]\ntiming: realtime\n"), d)
+                   .lockstep);
 
   const auto error_of = [&](const std::string& text) -> std::string {
     try {
@@ -56,6 +59,7 @@ TEST(CampaignSpec, LoadsDensitiesModesSeedsAndRefusesTooLittleDistance) {
   EXPECT_NE(error_of("densities: {low: m.yaml}\nseeds: [1, x, 3]\n").find("got x"), std::string::npos);
   EXPECT_NE(error_of("densities: {low: m.yaml}\nseeds: [1, 2, 3]\nspeed: 2\n").find("speed"), std::string::npos);
   EXPECT_NE(error_of("seeds: [1, 2, 3]\n").find("densities"), std::string::npos);
+  EXPECT_NE(error_of("densities: {low: m.yaml}\nseeds: [1, 2, 3]\ntiming: fast\n").find("timing"), std::string::npos);
 }
 
 TEST(CampaignPool, DistancePerInterventionPooledWithPoissonError) {
