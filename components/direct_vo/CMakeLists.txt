@@ -36,4 +36,7 @@ if(MAV_BUILD_TESTS)
   # Not a test: prints the issue's figures for one rendered flight (usage in tests/flight_probe.cpp).
   add_executable(direct_vo_flight_probe tests/flight_probe.cpp)
   target_link_libraries(direct_vo_flight_probe PRIVATE mav_direct_vo_sim)
+  # Not a test: replays a recording of the node's inputs (usage in tests/replay_probe.cpp).
+  add_executable(direct_vo_replay_probe tests/replay_probe.cpp)
+  target_link_libraries(direct_vo_replay_probe PRIVATE mav_direct_vo_core opencv_imgcodecs)
 endif()

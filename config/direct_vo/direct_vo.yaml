@@ -7,3 +7,4 @@ input_wait_ms: 100              # a frame waits this long at most for the gyro a
 vo:
   T_body_cam: {xyz_m: [0.08, 0.0, 0.02]}
   use_imu_prior: true           # gyro preintegration as the rotation of the tracking guess (Eq. 3-6)
+  imu_rotation_prior_sigma_rad: 3.0e-4   # gyro also as a rotation prior (RotationPrior): closed loop (JPEG q80, gusts) the image-only rotation drifted ~1 deg/s in pitch and lost tracking

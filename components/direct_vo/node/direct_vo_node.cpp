@@ -39,6 +39,7 @@ struct PendingFrame {
 struct FrameInputs {
   PendingFrame frame;
   std::vector<std::pair<std::int64_t, Eigen::Vector3d>> gyro, positions;
+  std::vector<std::pair<std::int64_t, Eigen::Quaterniond>> attitudes;
 };
 
 msg::TrackingStatus to_status(const VoFrameResult& r) {
@@ -102,6 +103,13 @@ class VoComponent final : public runtime::Component {
             std::lock_guard<std::mutex> lock(mutex_);
             positions_.emplace_back(m.header().t_ns(),
                                     Eigen::Vector3d(m.pos_w_m()[0], m.pos_w_m()[1], m.pos_w_m()[2]));
+            // The estimator's gravity-referenced attitude anchors every VO (re)initialisation.
+            const auto& q = m.quat_w_b();  // (x, y, z, w); all zero from an estimator without one
+            const Eigen::Quaterniond q_w_b(q[3], q[0], q[1], q[2]);
+            if (std::abs(q_w_b.norm() - 1.0) < 1e-3) {
+              attitudes_.emplace_back(m.header().t_ns(), q_w_b);
+              if (attitudes_.size() > 4000) attitudes_.pop_front();
+            }
             newest_position_ns_ = std::max(newest_position_ns_, m.header().t_ns());
             if (positions_.size() > 4000) positions_.pop_front();
           }
@@ -225,6 +233,8 @@ class VoComponent final : public runtime::Component {
     in.positions.assign(positions_.begin(), positions_.end());
     positions_seen_ += positions_.size();
     positions_.clear();
+    in.attitudes.assign(attitudes_.begin(), attitudes_.end());
+    attitudes_.clear();
     return in;
   }
 
@@ -273,6 +283,7 @@ class VoComponent final : public runtime::Component {
       if (!vo.add_gyro(t, w)) ++gyro_refused_;
     }
     for (const auto& [t, p] : in.positions) vo.add_metric_position(t, p);
+    for (const auto& [t, q] : in.attitudes) vo.add_attitude(t, q);
     const VoFrameResult r = vo.process_frame(frame.t_ns, frame.image_u8);
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -373,6 +384,7 @@ class VoComponent final : public runtime::Component {
   PinholeIntrinsics camera_;
   std::optional<PendingFrame> pending_;
   std::deque<std::pair<std::int64_t, Eigen::Vector3d>> gyro_, positions_;
+  std::deque<std::pair<std::int64_t, Eigen::Quaterniond>> attitudes_;
   std::uint64_t positions_seen_ = 0;
   std::int64_t newest_gyro_ns_ = std::numeric_limits<std::int64_t>::min();
   std::int64_t newest_position_ns_ = std::numeric_limits<std::int64_t>::min();

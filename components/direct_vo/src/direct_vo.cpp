@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "mav_direct_vo/image_pyramid.hpp"
+#include "mav_geometry/pose_history.hpp"
 #include "mav_direct_vo/sample_buffers.hpp"
 #include "mav_direct_vo/tracking_reference.hpp"
 #include "mav_semidense/keyframe_depth_map.hpp"
@@ -50,6 +51,7 @@ struct DirectVo::Impl {
   ScaleEstimator scale;
   GyroBuffer gyro;
   PositionBuffer positions;
+  geometry::PoseHistory attitudes{1024};  ///< the vehicle's attitude (rotation only), ~5 s at 200 Hz
   VoCounters counters;
   Eigen::Matrix3d R_body_cam;
 
@@ -97,6 +99,12 @@ struct DirectVo::Impl {
   }
 
   void start_bootstrap(std::int64_t t, const cv::Mat& image) {
+    // The keyframe's rotation from the vehicle's gravity-referenced attitude when there is one
+    // (add_attitude): the bootstrap expresses the metric displacement in it.
+    if (const auto T_wb = attitudes.at(t, extrapolation_ns())) {
+      T_world_cam.linear() = T_wb->linear() * R_body_cam;
+      ++counters.attitude_anchors;
+    }
     depth.start_keyframe(image, t);
     std::swap(kf_pyramid, pyramid);
     bootstrapping = true;
@@ -133,6 +141,24 @@ struct DirectVo::Impl {
     scale_anchor_vo = T_world_cam_internal.translation();
     scale_anchor_m = *p;
     scale_frames = 0;
+  }
+
+  /// Makes the current metric scale the map's unit (fold_scale_into_map): depths and buffered
+  /// translations times s, the motion model and the open scale interval in the new unit, the
+  /// scale estimate divided by s (~1 afterwards). Only with a full scale window: right after a
+  /// bootstrap the estimate is still the initial guess.
+  void fold_scale() {
+    if (!opt.fold_scale_into_map || scale.window_fill() < static_cast<std::size_t>(opt.scale.window)) return;
+    const double s = scale.scale();
+    if (!std::isfinite(s) || !(s > 0.0) || std::abs(s - 1.0) < 1e-4) return;
+    if (!depth.rescale(s)) return;
+    T_cur_last.translation() *= s;
+    T_cur_kf.translation() *= s;
+    // The internal path only enters differences (scale intervals): both ends in the new unit.
+    T_world_cam_internal.translation() *= s;
+    scale_anchor_vo *= s;
+    scale.change_unit(s);
+    ++counters.scale_folds;
   }
 
   /// Applies the frame-to-frame motion T_cur_prev (internal units) to the reported poses.
@@ -252,6 +278,7 @@ struct DirectVo::Impl {
       ++kf_id;
       ++counters.keyframes;
       res.is_new_keyframe = true;
+      fold_scale();
     } else if (rel_dist >= opt.min_observe_baseline_fraction) {
       depth.observe(undistorted, t, T_cur_kf);
       res.mapping_ms = ms_since(t_map);
@@ -312,6 +339,16 @@ bool DirectVo::add_gyro(std::int64_t t_ns, const Eigen::Vector3d& w) {
 bool DirectVo::add_metric_position(std::int64_t t_ns, const Eigen::Vector3d& p) {
   const bool ok = impl_->positions.add(t_ns, p) == SampleStatus::kAccepted;
   if (!ok) ++impl_->counters.positions_rejected;
+  return ok;
+}
+
+bool DirectVo::add_attitude(std::int64_t t_ns, const Eigen::Quaterniond& q_world_body) {
+  const bool finite = std::isfinite(q_world_body.w()) && std::isfinite(q_world_body.x()) &&
+                      std::isfinite(q_world_body.y()) && std::isfinite(q_world_body.z()) && q_world_body.norm() > 0.5;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  if (finite) T.linear() = q_world_body.normalized().toRotationMatrix();
+  const bool ok = finite && impl_->attitudes.add(t_ns, T) == geometry::PoseSampleStatus::kAccepted;
+  if (!ok) ++impl_->counters.attitudes_rejected;
   return ok;
 }
 

@@ -10,8 +10,6 @@ namespace {
 
 const char* const kName = "direct_vo::DirectVoOptions";
 
-std::string text(double v) { return config::format_number(v); }
-
 void check_in(const std::string& key, double v, double lo, double hi) {
   config::check_in_range(kName, key, v, {lo, hi});
 }
@@ -66,7 +64,7 @@ DirectVoOptions DirectVoOptions::from_config(const config::Node& n) {
   DirectVoOptions o;
   if (n.is_null()) return o;
   n.reject_unknown_keys({"camera", "distortion", "T_body_cam", "initial_rpy_deg", "tracker", "depth", "scale",
-                         "scale_interval_frames", "use_imu_prior", "imu_rotation_prior_sigma_rad", "max_gyro_gap_s", "gyro_bias_radps",
+                         "scale_interval_frames", "fold_scale_into_map", "use_imu_prior", "imu_rotation_prior_sigma_rad", "max_gyro_gap_s", "gyro_bias_radps",
                          "max_position_extrapolation_s", "keyframe_distance_fraction", "keyframe_min_usable_fraction",
                          "init_min_coverage", "init_min_baseline_m", "init_max_baseline_m", "init_max_rotation_rad",
                          "init_max_frames", "lost_frames_before_reinit",
@@ -104,6 +102,7 @@ DirectVoOptions DirectVoOptions::from_config(const config::Node& n) {
     o.scale.max_ratio = s.get_double("max_ratio", o.scale.max_ratio, {1.0, 1e3});
   }
   o.scale_interval_frames = static_cast<int>(n.get_int("scale_interval_frames", o.scale_interval_frames, {1, 1000}));
+  o.fold_scale_into_map = n.get_bool("fold_scale_into_map", o.fold_scale_into_map);
   o.use_imu_prior = n.get_bool("use_imu_prior", o.use_imu_prior);
   o.max_gyro_gap_s = n.get_double("max_gyro_gap_s", o.max_gyro_gap_s, {1e-4, 1.0});
   o.imu_rotation_prior_sigma_rad =

@@ -13,6 +13,12 @@ void ScaleEstimator::reset(double scale) {
   quotients_.clear();
 }
 
+void ScaleEstimator::change_unit(double s) {
+  if (!std::isfinite(s) || !(s > 0.0)) return;
+  for (double& q : quotients_) q /= s;
+  scale_ /= s;
+}
+
 bool ScaleEstimator::add_interval(const Eigen::Vector3d& x, const Eigen::Vector3d& y) {
   const double nx = x.norm(), ny = y.norm();
   if (!std::isfinite(nx) || !std::isfinite(ny) || ny < options_.min_distance_m || nx <= 1e-9) return false;

@@ -33,6 +33,9 @@ int main(int argc, char** argv) {
     std::sscanf(c, "%d,%d,%lf", &o.vo.scale_interval_frames, &o.vo.scale.window, &o.vo.scale.lowpass_alpha);
   }
   // MAV_VO_TRACE: a line per frame; MAV_VO_DUMP=<frame> MAV_VO_DUMP_FILE=<png>: depth picture.
+  if (const char* q = std::getenv("MAV_VO_JPEG")) o.jpeg_quality = std::atoi(q);
+  if (const char* b = std::getenv("MAV_VO_PRIOR")) o.vo.imu_rotation_prior_sigma_rad = std::atof(b);
+  if (const char* f = std::getenv("MAV_VO_FOLD")) o.vo.fold_scale_into_map = std::atoi(f) != 0;
   o.trace = std::getenv("MAV_VO_TRACE") != nullptr;
   o.trace_keyframes = std::getenv("MAV_VO_TRACE_KF") != nullptr;
   if (const char* d = std::getenv("MAV_VO_DUMP")) o.dump_frame = std::atoi(d);

@@ -39,6 +39,29 @@ TEST(DirectVoPipeline, ForwardFlightTrajectoryScaleAndDepthBounded) {
 // from single, unconfirmed stereo matches and from hypotheses whose relative sigma exceeds 30 %;
 // the output rules (report_min_validity, report_max_rel_sigma) keep them out of the reported
 // depth at a small coverage cost.
+// fold_scale_into_map: from 1.5 s on the metric input reports 1.25 times the true displacement,
+// so the bootstrap's unit (true metres) is off by 1.25 from the metric one, as after monocular
+// scale drift. Folding makes the map's unit the metric one again: the scale estimate returns to
+// ~1 while the reported depths follow the metric input (1.25 x true, the known answer); without
+// folding the estimate holds the whole mismatch (1.25) and the map keeps the old unit.
+TEST(DirectVoPipeline, MetricScaleIsFoldedIntoTheMap) {
+  sim::VoFlightOptions o;
+  o.path = sensors::PathSpec::parse("straight:speed=1.5,duration=4");
+  o.metric_position_scale = 1.25;
+  o.metric_position_scale_after_s = 1.5;
+  o.eval_after_s = 3.0;
+  const sim::VoFlightReport folded = sim::run_vo_flight(o);
+  o.vo.fold_scale_into_map = false;
+  const sim::VoFlightReport held = sim::run_vo_flight(o);
+  EXPECT_EQ(folded.lost, 0u);
+  EXPECT_GE(folded.scale_folds, 2u);
+  EXPECT_NEAR(folded.final_scale, 1.0, 0.06);
+  EXPECT_NEAR(folded.depth_scale_error, 0.25, 0.08);
+  EXPECT_EQ(held.scale_folds, 0u);
+  EXPECT_NEAR(held.final_scale, 1.25, 0.08);
+  EXPECT_NEAR(held.depth_scale_error, 0.25, 0.08);
+}
+
 TEST(DirectVoPipeline, OutputRulesRemoveGrossOutliersAtSmallCoverageCost) {
   sim::VoFlightOptions o;
   o.path = sensors::PathSpec::parse("straight:speed=1.5,duration=4");
@@ -92,6 +115,34 @@ TEST(DirectVoPipeline, RejectsBadFramesWithReasonAndCounts) {
   EXPECT_FALSE(vo.add_metric_position(10, Eigen::Vector3d(0, NAN, 0)));
   // A later good frame is still accepted.
   EXPECT_NE(vo.process_frame(2000, good).status, VoStatus::kRejected);
+}
+
+// The vehicle's attitude anchors every (re)initialisation: a VO told it starts 10 deg pitched
+// (initial_rpy_deg, as a drifted one would be) but given the vehicle's level attitude makes its
+// keyframe level; without the attitude it keeps the wrong start. Known answer: the keyframe's
+// camera rotation is the attitude times the mount's, to rounding.
+TEST(DirectVoPipeline, InitialisationIsAnchoredToTheVehiclesAttitude) {
+  DirectVoOptions opt;
+  opt.camera = {200.0, 200.0, 159.5, 119.5, 320, 240};
+  opt.initial_R_world_body = Eigen::AngleAxisd(10.0 * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const cv::Mat image(240, 320, CV_8UC1, cv::Scalar(100));
+  const Eigen::Matrix3d R_body_cam = opt.T_body_cam.linear();
+  const Eigen::Quaterniond yawed(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+
+  DirectVo anchored(opt);
+  EXPECT_TRUE(anchored.add_attitude(0, yawed));
+  EXPECT_TRUE(anchored.add_attitude(10'000'000, yawed));
+  EXPECT_FALSE(anchored.add_attitude(5'000'000, yawed));  // not after the previous one
+  EXPECT_FALSE(anchored.add_attitude(20'000'000, Eigen::Quaterniond(NAN, 0, 0, 0)));
+  anchored.process_frame(10'000'000, image);
+  EXPECT_LT((anchored.T_world_keyframe().linear() - yawed.toRotationMatrix() * R_body_cam).norm(), 1e-9);
+  EXPECT_EQ(anchored.counters().attitude_anchors, 1u);
+  EXPECT_EQ(anchored.counters().attitudes_rejected, 2u);
+
+  DirectVo unanchored(opt);
+  unanchored.process_frame(10'000'000, image);
+  EXPECT_LT((unanchored.T_world_keyframe().linear() - opt.initial_R_world_body * R_body_cam).norm(), 1e-9);
+  EXPECT_EQ(unanchored.counters().attitude_anchors, 0u);
 }
 
 /// A straight 1.5 m/s flight fed frame by frame, with a hole in the gyro data and two frames

@@ -83,5 +83,25 @@ TEST(ScaleEstimator, WindowedMeanThenLowPass) {
   EXPECT_NEAR(s.scale(), 2.0, 1e-6);
 }
 
+TEST(ScaleEstimator, ChangeUnitReexpressesQuotientsAndScale) {
+  ScaleEstimatorOptions o;
+  o.window = 3;
+  o.lowpass_alpha = 0.5;
+  ScaleEstimator s(o, 1.0);
+  EXPECT_TRUE(s.add_interval({0.5, 0, 0}, {1.0, 0, 0}));  // quotient 2, scale 1.5
+  EXPECT_EQ(s.window_fill(), 1u);
+  // The map is multiplied by 1.5 (new unit = 1.5 old units): quotient 2 -> 4/3, scale 1.5 -> 1.
+  s.change_unit(1.5);
+  EXPECT_NEAR(s.scale(), 1.0, 1e-12);
+  EXPECT_EQ(s.window_fill(), 1u);
+  // A new quotient in the new unit (1 m over 0.75 units = 4/3) joins the converted one:
+  // mean 4/3, scale 1 + 0.5 (4/3 - 1) = 7/6.
+  EXPECT_TRUE(s.add_interval({0.75, 0, 0}, {1.0, 0, 0}));
+  EXPECT_NEAR(s.scale(), 7.0 / 6.0, 1e-12);
+  s.change_unit(0.0);  // not a unit: ignored
+  s.change_unit(NAN);
+  EXPECT_NEAR(s.scale(), 7.0 / 6.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace mav::direct_vo

@@ -27,7 +27,8 @@
 // from the priors alone (gyro rotation + metric displacement of the camera) and only feeds the
 // depth map. The VO's internal unit is therefore the metre from the start (scale ~1), and a
 // stationary vehicle (no baseline) adds no depth and reports no motion. The initial attitude
-// is initial_R_world_body (the VO has no attitude input: identity = level, heading +x).
+// is the vehicle's attitude (add_attitude) at every (re)initialisation, initial_R_world_body
+// without one (identity = level, heading +x).
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -61,6 +62,14 @@ struct DirectVoOptions {
   /// flight this follows the VO's scale drift (~0.6 %/s) with ~0.2 % lag; the slower 5/5/0.3
   /// lagged by ~1.6 % (trajectory error 1.3 % instead of 0.9 % of the distance).
   int scale_interval_frames = 3;
+  /// Beyond the seed (which only multiplies the outputs by the scale): at every new keyframe,
+  /// once the scale window is full, the map is multiplied by the current scale (rescale) and
+  /// the scale re-expressed in the new unit, so the VO's internal unit stays the metre.
+  /// Without it the internal unit follows monocular scale drift without bound (closed-loop
+  /// seed-103 flight: 1 m = 1.7 units after 27 s, 4 units after 95 s), and every option in map
+  /// units (depth.min/max_depth_m, depth.max_inv_depth_sigma, init_*_baseline_m) drifts with
+  /// it: far trees leave the depth range, coverage fell from 26 % to 4 % and tracking was lost.
+  bool fold_scale_into_map = true;
 
   /// Rotation prior from the gyro (seed Sec. IV-B); false: constant velocity only.
   bool use_imu_prior = true;
@@ -69,7 +78,10 @@ struct DirectVoOptions {
   /// Measured (direct_vo_flight_probe, rendered forest): at 640x480 the seed's use is as good
   /// or better (straight 10 s: 0.84 % vs 1.16 % of the distance; rotate 120 deg/s: 0 losses
   /// both), the prior then drifting with the gyro bias; at 320x240 1e-4 helps a lot (rotate:
-  /// 8 losses -> 0; straight: rotation drift ~1 deg/s -> gyro-like ~0.2 deg/s).
+  /// 8 losses -> 0; straight: rotation drift ~1 deg/s -> gyro-like ~0.2 deg/s). Closed loop
+  /// at 640x480 with the JPEG link (replay of the seed-103 high-density flight's VO inputs) the
+  /// seed's use drifts ~1 deg/s in pitch and loses tracking; config/direct_vo/direct_vo.yaml
+  /// sets 3e-4 (with fold_scale_into_map: 541 lost frames of 2455 -> 14).
   double imu_rotation_prior_sigma_rad = 0.0;
   /// Longest hole in the gyro data the prior bridges, s.
   double max_gyro_gap_s = 0.05;
@@ -149,8 +161,10 @@ struct VoCounters {
   std::uint64_t reinitialisations = 0;   ///< maps restarted after a loss
   std::uint64_t bootstrap_restarts = 0;  ///< bootstrap keyframes given up for a fresh one
   std::uint64_t keyframes = 0;
+  std::uint64_t scale_folds = 0;         ///< metric scale folded into the map (fold_scale_into_map)
   std::uint64_t gyro_gaps = 0;           ///< frames whose interval the gyro did not cover
-  std::uint64_t gyro_rejected = 0, positions_rejected = 0;
+  std::uint64_t gyro_rejected = 0, positions_rejected = 0, attitudes_rejected = 0;
+  std::uint64_t attitude_anchors = 0;    ///< (re)initialisations anchored to the vehicle's attitude
   std::uint64_t rejected_total() const { return rejected_empty + rejected_type + rejected_size + rejected_out_of_order; }
 };
 
@@ -166,6 +180,13 @@ class DirectVo {
   bool add_gyro(std::int64_t t_ns, const Eigen::Vector3d& omega_b_radps);
   /// The vehicle's own metric position of the body (state estimator / range-based), world frame.
   bool add_metric_position(std::int64_t t_ns, const Eigen::Vector3d& pos_w_m);
+  /// The vehicle's own gravity-referenced attitude of the body (the state estimator's), world
+  /// frame. Every (re)initialisation anchors the VO's rotation to it: the VO's own absolute
+  /// attitude drifts with the gyro bias (~0.1-0.15 deg/s; 22 deg of pitch after 140 s in a
+  /// closed-loop replay), and a bootstrap that expresses the metric displacement in a keyframe
+  /// rotated that far builds a wrong map, loses it, and starts again, for seconds. Non-finite
+  /// or not after the previous sample: refused (false).
+  bool add_attitude(std::int64_t t_ns, const Eigen::Quaterniond& q_world_body);
   /// One camera frame (raw, distorted), CV_8UC1 of the configured size.
   VoFrameResult process_frame(std::int64_t t_ns, const cv::Mat& image_u8);
 

@@ -28,7 +28,13 @@ class ScaleEstimator {
   /// when it produced a quotient.
   bool add_interval(const Eigen::Vector3d& x_vo, const Eigen::Vector3d& y_m);
   void reset(double scale);
+  /// The VO changed its unit: new unit = s old units (the map was multiplied by s). Quotients
+  /// and scale are re-expressed in the new unit (divided by s); nothing is forgotten.
+  /// Ignored unless s is finite and positive.
+  void change_unit(double s);
   double scale() const { return scale_; }
+  /// Quotients in the window now (0 after reset()).
+  std::size_t window_fill() const { return quotients_.size(); }
   std::size_t quotient_count() const { return count_; }
 
  private:

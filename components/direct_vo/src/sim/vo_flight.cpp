@@ -121,6 +121,10 @@ VoFlightReport run_vo_flight(const VoFlightOptions& o) {
     }
     const sensors::PathState s = sensors::path_state_at(o.path, t);
     Eigen::Vector3d p_meas = s.p_world_m;
+    if (o.metric_position_scale != 1.0 && t >= o.metric_position_scale_after_s) {
+      const Eigen::Vector3d p0 = sensors::path_state_at(o.path, o.metric_position_scale_after_s).p_world_m;
+      p_meas = p0 + o.metric_position_scale * (s.p_world_m - p0);
+    }
     if (o.metric_position_noise_m > 0.0) p_meas += o.metric_position_noise_m * Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
     vo.add_metric_position(ns(t), p_meas);
     const Eigen::Isometry3d T_wc_true = T_world_body(s) * vo_opt.T_body_cam;
@@ -128,6 +132,11 @@ VoFlightReport run_vo_flight(const VoFlightOptions& o) {
     fp.noise_seed = static_cast<std::uint64_t>(i);
     renderer.render(T_wc_true, frame, fp);
 
+    if (o.jpeg_quality > 0) {
+      std::vector<std::uint8_t> jpeg;
+      cv::imencode(".jpg", frame.image_u8, jpeg, {cv::IMWRITE_JPEG_QUALITY, o.jpeg_quality});
+      cv::imdecode(jpeg, cv::IMREAD_GRAYSCALE).copyTo(frame.image_u8);
+    }
     const auto t0 = std::chrono::steady_clock::now();
     const VoFrameResult r = vo.process_frame(ns(t), frame.image_u8);
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
@@ -284,6 +293,7 @@ VoFlightReport run_vo_flight(const VoFlightOptions& o) {
   rep.reinitialisations = vo.counters().reinitialisations;
   rep.keyframes = vo.counters().keyframes;
   rep.gyro_gaps = vo.counters().gyro_gaps;
+  rep.scale_folds = vo.counters().scale_folds;
   rep.median_frame_ms = percentile(ms, 0.5);
   rep.p95_frame_ms = percentile(ms, 0.95);
   return rep;

@@ -41,8 +41,16 @@ struct VoFlightOptions {
   std::uint64_t imu_seed = 11;
   /// Gaussian noise on the metric position input, m (0 = truth).
   double metric_position_noise_m = 0.0;
+  /// From metric_position_scale_after_s on, the metric input's displacement from where it was
+  /// then is multiplied by metric_position_scale (a metric sensor that disagrees with the
+  /// bootstrap's unit: what the VO's internal scale drift looks like from the inside).
+  double metric_position_scale = 1.0;
+  double metric_position_scale_after_s = 0.0;
   /// Image noise of the renderer, levels.
   double image_noise_sigma = 1.0;
+  /// JPEG round trip of every frame at this quality (the video link: config/sensors/sim.yaml
+  /// jpeg_quality 80); 0 = raw frames.
+  int jpeg_quality = 0;
   /// Depth evaluation: the keyframe depth map in use at each frame against the true depth of
   /// that keyframe's image; frames before eval_after_s are left out (bootstrap).
   double eval_after_s = 1.0;
@@ -75,7 +83,7 @@ struct DepthBin {
 
 struct VoFlightReport {
   std::size_t frames = 0, tracked = 0, lost = 0, initialising = 0;
-  std::uint64_t reinitialisations = 0, keyframes = 0, gyro_gaps = 0;
+  std::uint64_t reinitialisations = 0, keyframes = 0, gyro_gaps = 0, scale_folds = 0;
   double distance_m = 0.0;
   double final_position_error_m = 0.0, max_position_error_m = 0.0;
   double final_rotation_error_deg = 0.0;
