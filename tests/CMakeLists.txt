@@ -26,8 +26,11 @@ mav_add_test(planning_nodes_test SOURCES integration/planning_nodes_test.cpp
              DEPS mav_runtime mav_test_support Eigen3::Eigen octomap LABELS integration TIMEOUT 120)
 mav_add_test(mission_flight_test SOURCES integration/mission_flight_test.cpp
              DEPS mav_test_support nlohmann_json::nlohmann_json LABELS e2e TIMEOUT 240)
+mav_add_test(link_outage_flight_test SOURCES integration/link_outage_flight_test.cpp
+             DEPS mav_test_support nlohmann_json::nlohmann_json LABELS e2e TIMEOUT 180)
 
 # Flights that run several processes in (simulated) real time and count best-effort streams: run
 # them alone, so a parallel test's load cannot make a loaded 2-core machine drop their samples.
 set_tests_properties(sim_lockstep_test vehicle_flight_test vertical_slice_test direct_vo_node_test mission_flight_test
+                     link_outage_flight_test
                      PROPERTIES RUN_SERIAL TRUE)

@@ -12,7 +12,9 @@ controller:
   max_yaw_rate_radps: 1.0
   climb_gain_per_s: 1.0               # height hold: climb rate = gain * (z_ref - z)
   max_climb_rate_mps: 1.0
-  trajectory_timeout_s: 1.0           # failsafe: no valid trajectory this long -> brake, then hold position
+  trajectory_timeout_s: 0.35          # failsafe: no valid trajectory this long -> brake, then hold position.
+                                      # The planner sends one at least every 0.1 s (replan_period_s) while
+                                      # its map is fresh, so this is the dead-link deadline (lossy-link issue)
   state_timeout_s: 0.25               # no fresh state this long -> level hover command
   brake_done_speed_mps: 0.15          # braking ends below this speed ...
   max_brake_s: 2.0                    # ... or after this long (a wind may never let the speed drop)

@@ -9,6 +9,9 @@ height_w_m: 1.5                # flight height, world frame (the simulator start
 max_map_age_s: 1.0             # an obstacle map this much older than the newest state is stale
 state_timeout_s: 0.5           # no fresh state: no plan (the controller brakes on its own timeout)
 heading_from_velocity_above_mps: 0.5
+replan_period_s: 0.1           # no new map this long: plan again on the last one (0: on maps only) ...
+max_map_travel_m: 3.0          # ... until the vehicle moved this far from where it was made ...
+max_last_map_age_s: 10.0       # ... or it is this old
 planner:
   vehicle_radius_m: 0.35       # the simulated airframe is 0.25 m; 0.1 m for a voxel centre's offset
   safety_margin_m: 0.30

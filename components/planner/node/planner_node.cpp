@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <thread>
 
 #include <CLI/CLI.hpp>
 
@@ -26,6 +27,14 @@ namespace mav::planner {
 namespace {
 
 std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
+
+/// An obstacle map as the planner keeps it: the three hypotheses' occupied voxel centres.
+struct MapInput {
+  std::int64_t t_ns = 0;
+  Eigen::Vector2d vehicle_xy_w_m = Eigen::Vector2d::Zero();  // where the vehicle was when it was made
+  double resolution_m = 0.1;
+  std::vector<std::vector<Eigen::Vector3f>> occupied;  // mean, near, far
+};
 
 struct StateSample {
   std::int64_t t_ns = 0;
@@ -61,7 +70,8 @@ class PlannerComponent final : public runtime::Component {
         out_of_order_(ctx.counters.get("map.out_of_order")),
         mode_mismatch_(ctx.counters.get("map.mode_mismatch")),
         no_state_(ctx.counters.get("plans.no_fresh_state")),
-        failed_(ctx.counters.get("plans.failed")) {
+        failed_(ctx.counters.get("plans.failed")),
+        replans_(ctx.counters.get("plans.on_last_map")) {
     ctx_.log.info() << "library " << options_.library_file << ": " << library_.size() << " of "
                     << library_.mother_size << " trajectories, mode " << options_.mode << ", goal ("
                     << options_.goal_w_m.x() << ", " << options_.goal_w_m.y() << ") m";
@@ -99,9 +109,17 @@ class PlannerComponent final : public runtime::Component {
         p, ctx_.topic(runtime::Stream::kObstacleMap), "bulk",
         [this](const msg::ObstacleMap& m, const runtime::ReceiveInfo&) { on_map(m); },
         [this](const msg::ObstacleMap& m) { return check_map(m); });
+    if (options_.replan_period_s > 0.0 && !ctx_.lockstep)
+      replan_thread_ = std::jthread([this](std::stop_token stop) { replan_loop(stop); });
+  }
+
+  void on_lockstep_tick(std::int64_t t_ns) override {
+    if (options_.replan_period_s > 0.0) replan_if_due(t_ns);
   }
 
   void stop() override {
+    ctx_.clock.interrupt();
+    replan_thread_ = {};
     maps_ = {};
     states_ = {};
   }
@@ -130,15 +148,13 @@ class PlannerComponent final : public runtime::Component {
   }
 
   void on_map(const msg::ObstacleMap& m) {
-    std::optional<StateSample> state;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      state = state_;
       if (last_map_t_ns_ && m.header().t_ns() <= *last_map_t_ns_) {
         ++out_of_order_;
         return;
       }
-      if (state && state->t_ns - m.header().t_ns() > seconds_to_ns(options_.max_map_age_s)) {
+      if (state_ && state_->t_ns - m.header().t_ns() > seconds_to_ns(options_.max_map_age_s)) {
         ++stale_;
         return;
       }
@@ -152,20 +168,72 @@ class PlannerComponent final : public runtime::Component {
         ctx_.log.warn() << "mode " << options_.mode << " but the mapper's maps " << (m.memory() ? "remember" : "forget")
                         << " past depth maps: run the mapper with memory " << (reactive ? "false" : "true");
     }
-    if (!state || ctx_.clock.now_ns() - state->t_ns > seconds_to_ns(options_.state_timeout_s)) {
-      ++no_state_;
-      return;  // no plan: the controller's own timeout brakes the vehicle
-    }
     // Unpack the three hypotheses (mean, near, far) in order.
-    std::vector<std::vector<Eigen::Vector3f>> occupied(3);
+    auto map = std::make_shared<MapInput>();
+    map->t_ns = m.header().t_ns();
+    map->vehicle_xy_w_m = Eigen::Vector2d(m.vehicle_pos_w_m()[0], m.vehicle_pos_w_m()[1]);
+    map->resolution_m = m.resolution_m();
+    map->occupied.resize(3);
     std::size_t k = 0;
     for (int h = 0; h < 3; ++h) {
       const std::uint32_t n = m.counts()[static_cast<std::size_t>(h)];
-      occupied[static_cast<std::size_t>(h)].reserve(n);
+      map->occupied[static_cast<std::size_t>(h)].reserve(n);
       for (std::uint32_t i = 0; i < n; ++i, k += 3)
-        occupied[static_cast<std::size_t>(h)].emplace_back(m.occupied_w_m()[k], m.occupied_w_m()[k + 1],
-                                                           m.occupied_w_m()[k + 2]);
+        map->occupied[static_cast<std::size_t>(h)].emplace_back(m.occupied_w_m()[k], m.occupied_w_m()[k + 1],
+                                                                m.occupied_w_m()[k + 2]);
     }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      last_map_ = map;
+    }
+    plan(*map);
+  }
+
+  /// Plans again on the last map when none came for replan_period_s, while the vehicle is
+  /// still near where the map was made (max_map_travel_m) and the map not too old.
+  void replan_if_due(std::int64_t now_ns) {
+    std::shared_ptr<const MapInput> map;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!last_map_ || !state_ || now_ns - last_plan_t_ns_ < seconds_to_ns(options_.replan_period_s)) return;
+      const double travelled_m = (state_->pos_w_m.head<2>() - last_map_->vehicle_xy_w_m).norm();
+      if (travelled_m > options_.max_map_travel_m ||
+          state_->t_ns - last_map_->t_ns > seconds_to_ns(options_.max_last_map_age_s))
+        return;  // flying blind: no plan, the controller brakes on its trajectory timeout
+      map = last_map_;
+    }
+    ++replans_;
+    plan(*map);
+  }
+
+  void replan_loop(std::stop_token stop) {
+    const std::int64_t period = std::max<std::int64_t>(1'000'000, seconds_to_ns(options_.replan_period_s) / 4);
+    std::int64_t next = ctx_.clock.now_ns();
+    while (!stop.stop_requested()) {
+      next += period;
+      if (!ctx_.clock.sleep_until_ns(next)) break;
+      if (stop.stop_requested()) break;
+      replan_if_due(ctx_.clock.now_ns());
+    }
+  }
+
+  void plan(const MapInput& map) {
+    std::lock_guard<std::mutex> planning(planning_mutex_);
+    std::optional<StateSample> state;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      state = state_;
+    }
+    const std::int64_t now_ns = ctx_.clock.now_ns();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      last_plan_t_ns_ = now_ns;
+    }
+    if (!state || now_ns - state->t_ns > seconds_to_ns(options_.state_timeout_s)) {
+      ++no_state_;
+      return;  // no plan: the controller's own timeout brakes the vehicle
+    }
+    const std::vector<std::vector<Eigen::Vector3f>>& occupied = map.occupied;
     PlanRequest req;
     req.pos_w_m = Eigen::Vector3d(state->pos_w_m.x(), state->pos_w_m.y(), options_.height_w_m);
     const double speed = state->vel_w_mps.head<2>().norm();
@@ -183,7 +251,7 @@ class PlannerComponent final : public runtime::Component {
     t.header().seq(seq_++);
     t.header().frame_id("world");
     t.start_t_ns(t.header().t_ns());
-    t.perception_t_ns(m.header().t_ns());
+    t.perception_t_ns(map.t_ns);
     last_trajectory_t_ns_ = t.header().t_ns();
 
     const bool at_goal = (state->pos_w_m.head<2>() - options_.goal_w_m).norm() <= options_.goal_tolerance_m;
@@ -191,7 +259,7 @@ class PlannerComponent final : public runtime::Component {
     if (!at_goal) {
       PlanResult r;
       try {
-        r = plan_from_points(library_, req, occupied, m.resolution_m(), options_.planner);
+        r = plan_from_points(library_, req, occupied, map.resolution_m, options_.planner);
       } catch (const std::exception& e) {
         ++failed_;
         std::uint64_t suppressed = 0;
@@ -265,6 +333,9 @@ class PlannerComponent final : public runtime::Component {
   mutable std::mutex mutex_;
   std::optional<StateSample> state_;
   std::optional<std::int64_t> last_map_t_ns_;
+  std::shared_ptr<const MapInput> last_map_;  // guarded by mutex_
+  std::int64_t last_plan_t_ns_ = 0;           // guarded by mutex_
+  std::mutex planning_mutex_;                 // one plan at a time (map callback, replan timer)
   std::int64_t last_trajectory_t_ns_ = 0;
   int previous_index_ = -1;
   std::uint32_t seq_ = 0;
@@ -276,11 +347,13 @@ class PlannerComponent final : public runtime::Component {
   std::atomic<std::uint64_t>& mode_mismatch_;
   std::atomic<std::uint64_t>& no_state_;
   std::atomic<std::uint64_t>& failed_;
+  std::atomic<std::uint64_t>& replans_;
   runtime::RateLimiter mismatch_log_{std::chrono::seconds(10)}, fail_log_{std::chrono::seconds(5)};
   runtime::Publisher<msg::TrajectoryPubSubType> trajectory_pub_;
   runtime::Publisher<nav_msgs::msg::PathPubSubType> path_pub_;
   runtime::Subscriber<msg::VehicleStatePubSubType> states_;
   runtime::Subscriber<msg::ObstacleMapPubSubType> maps_;
+  std::jthread replan_thread_;
 };
 
 }  // namespace

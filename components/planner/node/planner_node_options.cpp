@@ -9,7 +9,8 @@ PlannerNodeOptions PlannerNodeOptions::from_config(const config::Node& node, con
   PlannerNodeOptions o;
   if (!node.is_null()) {
     node.reject_unknown_keys({"planner", "library", "mode", "goal_w_m", "goal_tolerance_m", "height_w_m",
-                              "max_map_age_s", "state_timeout_s", "heading_from_velocity_above_mps"});
+                              "max_map_age_s", "state_timeout_s", "heading_from_velocity_above_mps",
+                              "replan_period_s", "max_map_travel_m", "max_last_map_age_s"});
     if (node.has("planner")) o.planner = PlannerOptions::from_config(node.child("planner"));
     o.library_file = node.get_string("library", o.library_file);
     o.mode = node.get_enum("mode", o.mode, {"multi", "single", "reactive", "oracle"});
@@ -24,6 +25,9 @@ PlannerNodeOptions PlannerNodeOptions::from_config(const config::Node& node, con
     o.state_timeout_s = node.get_double("state_timeout_s", o.state_timeout_s, {0.01, 10.0});
     o.heading_from_velocity_above_mps =
         node.get_double("heading_from_velocity_above_mps", o.heading_from_velocity_above_mps, {0.0, 10.0});
+    o.replan_period_s = node.get_double("replan_period_s", o.replan_period_s, {0.0, 10.0});
+    o.max_map_travel_m = node.get_double("max_map_travel_m", o.max_map_travel_m, {0.0, 100.0});
+    o.max_last_map_age_s = node.get_double("max_last_map_age_s", o.max_last_map_age_s, {0.0, 3600.0});
   }
   o.set_mode(o.mode);
   if (std::filesystem::path(o.library_file).is_relative())

@@ -36,9 +36,22 @@ struct PlannerNodeOptions {
   double state_timeout_s = 0.5;
   /// Below this speed the library is laid along the yaw, above it along the velocity, m/s.
   double heading_from_velocity_above_mps = 0.5;
+  /// With no new obstacle map for this long, plan again on the last one from the newest state,
+  /// s (0: plan on maps only). The trajectory stream is then the vehicle's sign that the base
+  /// station and the link are alive even while the VO re-initialises: the controller brakes on
+  /// a short trajectory timeout only when the link (or the planner) is gone (lossy-link issue).
+  double replan_period_s = 0.1;
+  /// Planning again on the last map stops once the vehicle has moved this far from where that
+  /// map was made, m: a map stays good while the vehicle is inside what it saw (a braked vehicle
+  /// after a link outage, whose monocular VO needs motion to see depth again, flies off on it),
+  /// and a vehicle that flew this far without new depth is flying blind.
+  double max_map_travel_m = 3.0;
+  /// ... or once that map is this old, s (a backstop).
+  double max_last_map_age_s = 10.0;
 
   /// Keys planner, library, mode, goal_w_m, goal_tolerance_m, height_w_m, max_map_age_s,
-  /// state_timeout_s, heading_from_velocity_above_mps; unknown keys refused. Relative library
+  /// state_timeout_s, heading_from_velocity_above_mps, replan_period_s, max_map_travel_m,
+  /// max_last_map_age_s; unknown keys refused. Relative library
   /// paths are resolved against source_dir.
   static PlannerNodeOptions from_config(const config::Node& node, const std::string& source_dir);
   /// Sets the mode and the hypotheses it scores (multi: three; the baselines: the mean map).

@@ -48,9 +48,13 @@ struct Names {
   const char* jitter;
   const char* rate;
   const char* queue;
+  const char* outage_at;
+  const char* outage;
 };
-constexpr Names kFieldNames{"loss_percent", "burst", "delay_ms", "jitter_ms", "rate_mbps", "queue_limit_bytes"};
-constexpr Names kSpecKeys{"loss", "burst", "delay_ms", "jitter_ms", "rate_mbps", "queue_bytes"};
+constexpr Names kFieldNames{"loss_percent", "burst",     "delay_ms",    "jitter_ms",
+                            "rate_mbps",    "queue_limit_bytes", "outage_at_s", "outage_s"};
+constexpr Names kSpecKeys{"loss", "burst", "delay_ms", "jitter_ms", "rate_mbps", "queue_bytes", "outage_at_s", "outage_s"};
+constexpr double kMaxOutageS = 1e6;
 
 /// Empty when valid, else what is wrong.
 std::string check(const LinkEmulationOptions& o, const Names& n) {
@@ -71,6 +75,8 @@ std::string check(const LinkEmulationOptions& o, const Names& n) {
     return std::string(n.queue) + "=" + std::to_string(o.queue_limit_bytes) + " is outside [" +
            std::to_string(kMinQueueBytes) + ", " + std::to_string(kMaxQueueBytes) + "]";
   }
+  if (bad(o.outage_at_s, 0, kMaxOutageS)) return outside(n.outage_at, o.outage_at_s, 0, kMaxOutageS);
+  if (bad(o.outage_s, 0, kMaxOutageS)) return outside(n.outage, o.outage_s, 0, kMaxOutageS);
   const double loss = o.loss_percent / 100.0;
   if (o.burst > 1.0 && loss > 0.0 && loss < 1.0 && o.burst < min_gilbert_burst(loss)) {
     return std::string(n.burst) + "=" + format(o.burst) + " is too short for " + n.loss + "=" +
@@ -94,7 +100,9 @@ bool parse_uint(std::string_view text, std::uint64_t& out) {
 
 }  // namespace
 
-bool LinkEmulationOptions::enabled() const { return loss_percent > 0 || delay_ms > 0 || rate_mbps > 0; }
+bool LinkEmulationOptions::enabled() const {
+  return loss_percent > 0 || delay_ms > 0 || rate_mbps > 0 || outage_s > 0;
+}
 
 void LinkEmulationOptions::validate() const {
   if (const std::string problem = check(*this, kFieldNames); !problem.empty()) {
@@ -105,8 +113,9 @@ void LinkEmulationOptions::validate() const {
 std::string link_spec_help() {
   return "'off' or comma-separated key=value items, any subset: loss=[0, 100] percent, burst=[1, 1000] "
          "datagrams (1: independent loss), delay_ms=[0, 10000], jitter_ms=[0, delay_ms], rate_mbps=[0, 100000] "
-         "(0: unlimited), queue_bytes=[65536, 1000000000], seed=integer >= 0; e.g. "
-         "loss=10,delay_ms=20,jitter_ms=5,rate_mbps=10,burst=3";
+         "(0: unlimited), queue_bytes=[65536, 1000000000], seed=integer >= 0, outage_at_s=[0, 1e6] and "
+         "outage_s=[0, 1e6] (the link down for outage_s from outage_at_s after its first datagram); e.g. "
+         "loss=10,delay_ms=20,jitter_ms=5,rate_mbps=10,burst=3 or outage_at_s=20,outage_s=2";
 }
 
 LinkSpecError::LinkSpecError(std::string_view spec, const std::string& reason)
@@ -147,6 +156,10 @@ LinkEmulationOptions parse_link_spec(std::string_view spec) {
       number(o.jitter_ms);
     } else if (key == "rate_mbps") {
       number(o.rate_mbps);
+    } else if (key == "outage_at_s") {
+      number(o.outage_at_s);
+    } else if (key == "outage_s") {
+      number(o.outage_s);
     } else if (key == "queue_bytes" || key == "seed") {
       std::uint64_t v = 0;
       if (!parse_uint(value, v)) throw LinkSpecError(spec, key + "='" + value + "' is not an integer >= 0");
@@ -175,6 +188,8 @@ std::string to_link_spec(const LinkEmulationOptions& o) {
   if (o.rate_mbps != d.rate_mbps) add("rate_mbps=" + format(o.rate_mbps));
   if (o.queue_limit_bytes != d.queue_limit_bytes) add("queue_bytes=" + std::to_string(o.queue_limit_bytes));
   if (o.seed != d.seed) add("seed=" + std::to_string(o.seed));
+  if (o.outage_at_s != d.outage_at_s) add("outage_at_s=" + format(o.outage_at_s));
+  if (o.outage_s != d.outage_s) add("outage_s=" + format(o.outage_s));
   return out;
 }
 
@@ -213,6 +228,14 @@ bool LinkModel::draw_loss() {
 
 LinkDecision LinkModel::on_datagram(std::int64_t now_ns, std::size_t bytes) {
   ++stats_.datagrams;
+  if (!first_datagram_ns_) first_datagram_ns_ = now_ns;
+  if (options_.outage_s > 0) {
+    const double since_s = 1e-9 * static_cast<double>(now_ns - *first_datagram_ns_);
+    if (since_s >= options_.outage_at_s && since_s < options_.outage_at_s + options_.outage_s) {
+      ++stats_.outage_drops;
+      return {LinkDrop::kOutage, 0};
+    }
+  }
   std::int64_t serialised_ns = now_ns;
   if (options_.rate_mbps > 0) {
     const double bytes_per_ns = options_.rate_mbps * 1e6 / 8.0 / 1e9;

@@ -165,6 +165,21 @@ TEST(LinkModel, FullQueueTailDrops) {
   EXPECT_EQ(link.stats().queue_drops, 36u);
 }
 
+TEST(LinkModel, OutageLosesEverythingInItsWindowOnly) {
+  LinkEmulationOptions o;
+  o.outage_at_s = 0.010;  // from 10 ms after the first datagram, for 5 ms
+  o.outage_s = 0.005;
+  EXPECT_TRUE(o.enabled());
+  LinkModel link(o);
+  std::vector<LinkDrop> drops;
+  for (int i = 0; i < 20; ++i) drops.push_back(link.on_datagram(1000 * kMs + i * kMs, 100).drop);
+  for (int i = 0; i < 20; ++i) {
+    EXPECT_EQ(drops[static_cast<std::size_t>(i)], i >= 10 && i < 15 ? LinkDrop::kOutage : LinkDrop::kNone) << i;
+  }
+  EXPECT_EQ(link.stats().outage_drops, 5u);
+  EXPECT_EQ(link.stats().lost, 0u);
+}
+
 TEST(LinkSpec, ParsesAnySubsetAndReadsBack) {
   const auto o = parse_link_spec("loss=10,delay_ms=20,jitter_ms=5,rate_mbps=10,burst=3,seed=9,queue_bytes=100000");
   EXPECT_EQ(o.loss_percent, 10);
@@ -181,6 +196,11 @@ TEST(LinkSpec, ParsesAnySubsetAndReadsBack) {
   EXPECT_FALSE(parse_link_spec("").enabled());
   EXPECT_EQ(to_link_spec(parse_link_spec("off")), "off");
   EXPECT_TRUE(parse_link_spec("loss=0.5").enabled());
+  const auto cut = parse_link_spec("outage_at_s=20,outage_s=2");
+  EXPECT_EQ(cut.outage_at_s, 20);
+  EXPECT_EQ(cut.outage_s, 2);
+  EXPECT_TRUE(cut.enabled());
+  EXPECT_EQ(to_link_spec(cut), "outage_at_s=20,outage_s=2");
 }
 
 TEST(LinkSpec, ErrorsNameTheItemAndListTheAllowedForms) {
@@ -197,6 +217,8 @@ TEST(LinkSpec, ErrorsNameTheItemAndListTheAllowedForms) {
   EXPECT_NE(error_of("loss=1,").find("empty item"), std::string::npos);
   EXPECT_NE(error_of("loss=90,burst=2").find("burst=2 is too short for loss=90"), std::string::npos);
   EXPECT_NE(error_of("seed=-3").find("seed='-3' is not an integer >= 0"), std::string::npos);
+  EXPECT_NE(error_of("outage_s=-2").find("outage_s=-2 is outside [0, 1e+06]"), std::string::npos)
+      << error_of("outage_s=-2");
   EXPECT_NE(error_of("queue_bytes=1500").find("queue_bytes=1500 is outside [65536, 1000000000]"),
             std::string::npos);
   EXPECT_NE(error_of("loss=nan").find("loss='nan' is not a number"), std::string::npos);

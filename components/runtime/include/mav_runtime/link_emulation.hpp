@@ -10,6 +10,7 @@
 //   LinkDecision d = link.on_datagram(now_ns, bytes);   // dropped? else leaves at d.leave_ns
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -37,8 +38,14 @@ struct LinkEmulationOptions {
   std::size_t queue_limit_bytes = 1024 * 1024;
   /// Seed of the loss and jitter draws: the same seed and traffic give the same decisions.
   std::uint64_t seed = 1;
+  /// A total outage (the vehicle out of radio range, the base station's radio reset): every
+  /// datagram is lost from outage_at_s after the first datagram through the link for outage_s,
+  /// s [0, 1e6] (outage_s 0: none). Each side's link starts at its process's first datagram;
+  /// hosts started together by mav launch start within a fraction of a second of each other.
+  double outage_at_s = 0.0;
+  double outage_s = 0.0;
 
-  /// True when the options change anything (some loss, delay or rate cap).
+  /// True when the options change anything (some loss, delay, rate cap or an outage).
   bool enabled() const;
   /// Throws std::invalid_argument naming the field, its value and the allowed range.
   void validate() const;
@@ -68,7 +75,7 @@ std::string link_spec_help();
 std::string to_link_spec(const LinkEmulationOptions& options);
 
 /// Why a datagram did not arrive.
-enum class LinkDrop { kNone, kLoss, kQueueFull };
+enum class LinkDrop { kNone, kLoss, kQueueFull, kOutage };
 
 struct LinkDecision {
   LinkDrop drop = LinkDrop::kNone;
@@ -83,6 +90,7 @@ struct LinkStats {
   std::uint64_t datagrams = 0;
   std::uint64_t lost = 0;        // lost on the air (loss model)
   std::uint64_t queue_drops = 0; // tail-dropped at the rate cap's full queue
+  std::uint64_t outage_drops = 0; // sent while the link was down (outage_at_s, outage_s)
   std::uint64_t bytes_delivered = 0;
 };
 
@@ -94,6 +102,8 @@ struct LinkStats {
 ///     queue_limit_bytes is dropped (tail drop, it costs no link time).
 ///   - Loss: a datagram that got through the queue has used its air time, then the loss chain
 ///     decides if it arrives.
+///   - Outage: from outage_at_s after the first datagram, for outage_s, nothing gets through
+///     (nothing enters the queue or draws from the loss chain either).
 ///   - Delay: leave = serialised + delay + uniform jitter, but never before the previous
 ///     datagram's leave time: a single radio link delivers in order, so jitter stretches gaps
 ///     but never reorders (with dense traffic the delays bunch towards the upper bound).
@@ -121,6 +131,7 @@ class LinkModel {
   std::int64_t busy_until_ns_ = 0;  // when the serialiser has sent everything queued
   std::int64_t last_leave_ns_ = 0;
   bool any_sent_ = false;
+  std::optional<std::int64_t> first_datagram_ns_;  // the outage's origin
   LinkStats stats_;
 };
 
