@@ -117,6 +117,18 @@ TEST(CliErrors, MissionFileWithoutAWorldNamesTheKey) {
   expect_one_line_error(run_command(bin_dir() + "/mav fly --mission " + mission), {mission, "key 'world'"});
 }
 
+TEST(CliErrors, MissionFasterThanItsPlannerLibraryNamesTheSpeedAndTheLibrary) {
+  const std::string src = std::getenv("MAV_SOURCE_DIR") ? std::getenv("MAV_SOURCE_DIR") : ".";
+  const auto mission = write_file("mission_too_fast.yaml", "world: " + src + "/config/world/forest_high.yaml\nspeed_mps: 3\n");
+  expect_one_line_error(run_command(bin_dir() + "/mav fly --mission " + mission + " --dry-run --out " +
+                                    ::testing::TempDir() + "/too_fast"),
+                        {mission, "key 'speed_mps'", "1.5 m/s", "library.txt", "got 3"});
+  // With the library built for it, the same speed is accepted (a dry run writes the files only).
+  const auto fast = run_command(bin_dir() + "/mav fly --mission " + src + "/config/missions/high_density_3mps.yaml --dry-run --out " +
+                                ::testing::TempDir() + "/fast_ok");
+  EXPECT_EQ(fast.exit_code, 0) << fast.err;
+}
+
 TEST(CliErrors, FlyRefusesAnUnknownMode) {
   const std::string src = std::getenv("MAV_SOURCE_DIR") ? std::getenv("MAV_SOURCE_DIR") : ".";
   const auto r = run_command(bin_dir() + "/mav fly --mission " + src + "/config/missions/demo.yaml --mode dead_reckoning");

@@ -86,6 +86,7 @@ FlightFiles write_flight_files(const MissionSpec& m, const std::string& src, con
   YAML::Node planner = load(src + "/config/planner/planner.yaml");
   planner["goal_w_m"] = xy(m.goal_w_m);
   planner["planner"]["speed_mps"] = m.speed_mps;
+  if (!m.planner_library.empty()) planner["library"] = m.planner_library;
   const std::string library = planner["library"].as<std::string>();
   if (std::filesystem::path(library).is_relative()) planner["library"] = src + "/" + library;
   f.planner = save(planner, out_dir + "/planner.yaml", why);

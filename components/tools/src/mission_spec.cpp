@@ -3,20 +3,40 @@
 #include <cmath>
 #include <filesystem>
 
+#include "mav_planner/library_io.hpp"
+
 namespace mav::tools {
 
 MissionSpec MissionSpec::load(const std::string& path, const std::string& source_dir) {
   const config::Node n = config::Node::load_file(path);
   MissionSpec m;
   m.file = path;
-  n.reject_unknown_keys({"world", "seed", "speed_mps", "goal_w_m", "distance_m", "time_limit_s", "mode", "wind"});
+  n.reject_unknown_keys({"world", "seed", "speed_mps", "goal_w_m", "distance_m", "time_limit_s", "mode", "wind",
+                          "planner_library"});
   m.world_file = n.require_string("world");
   if (std::filesystem::path(m.world_file).is_relative())
     m.world_file = (std::filesystem::path(source_dir) / m.world_file).lexically_normal().string();
   if (!std::filesystem::exists(m.world_file)) n.fail("world", "an existing world file", m.world_file);
   if (n.has("seed")) m.seed = static_cast<int>(n.require_int("seed", {0, 1e9}));
-  // The planner's library is built for 1.5 m/s (its curvature limit); faster needs a new library.
   m.speed_mps = n.get_double("speed_mps", m.speed_mps, {0.2, 3.0});
+  // The library's turns are as tight as its design speed allows (bank and yaw-rate limits):
+  // flown faster they would ask for more bank than the airframe may use.
+  const std::string library_key = n.get_string("planner_library", "");
+  const std::string library = library_key.empty() ? std::string("config/planner/library.txt") : library_key;
+  const std::string library_path = std::filesystem::path(library).is_relative()
+                                       ? (std::filesystem::path(source_dir) / library).lexically_normal().string()
+                                       : library;
+  if (!library_key.empty()) {
+    if (!std::filesystem::exists(library_path)) n.fail("planner_library", "an existing library file", library_path);
+    m.planner_library = library_path;
+  }
+  if (std::filesystem::exists(library_path)) {
+    const double design_mps = planner::load_library(library_path).options.speed_mps;
+    if (m.speed_mps > design_mps + 1e-9)
+      n.fail("speed_mps", "at most the planner library's design speed (" + config::format_number(design_mps) +
+                              " m/s, " + library_path + "); a faster mission names a library built for it (planner_library)",
+             config::format_number(m.speed_mps));
+  }
   if (n.has("goal_w_m")) {
     const std::vector<double> g = n.get_double_list("goal_w_m", {}, 2);
     if (!std::isfinite(g[0]) || !std::isfinite(g[1])) n.fail("goal_w_m", "two finite numbers [x, y]");

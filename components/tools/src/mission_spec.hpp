@@ -21,12 +21,16 @@ struct MissionSpec {
   double time_limit_s = 0.0;              ///< 0: 3 x distance / speed + 30 s
   std::string mode = "multi";             ///< multi | single | reactive | oracle (Fig. 9)
   bool wind = true;                       ///< false: calm air (the sim config's wind removed)
+  /// The planner's trajectory library; empty: config/planner/planner.yaml's (built for
+  /// 1.5 m/s). A faster mission names a library built for its speed (its curvature limit).
+  std::string planner_library;
 
   double effective_time_limit_s() const {
     return time_limit_s > 0.0 ? time_limit_s : 3.0 * distance_m / speed_mps + 30.0;
   }
-  /// Keys world (required), seed, speed_mps, goal_w_m, distance_m, time_limit_s, mode, wind;
-  /// unknown keys refused; relative world paths from source_dir.
+  /// Keys world (required), seed, speed_mps, goal_w_m, distance_m, time_limit_s, mode, wind,
+  /// planner_library; unknown keys refused; relative paths from source_dir; a speed above the
+  /// library's design speed refused.
   static MissionSpec load(const std::string& path, const std::string& source_dir);
 };
 
