@@ -1,10 +1,13 @@
 #include "mission_files.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
+
+#include "mav_planner/library_io.hpp"
 
 namespace mav::tools {
 
@@ -89,7 +92,17 @@ FlightFiles write_flight_files(const MissionSpec& m, const std::string& src, con
   if (!m.planner_library.empty()) planner["library"] = m.planner_library;
   const std::string library = planner["library"].as<std::string>();
   if (std::filesystem::path(library).is_relative()) planner["library"] = src + "/" + library;
+  // The planner's clearance grid and the mapper's obstacle box reach past the library's farthest
+  // sample by the vehicle's radius and margin (a longer library for a faster mission needs more).
+  const double reach_m = planner::load_library(planner["library"].as<std::string>()).max_reach_m;
+  const double needed_m = std::ceil(reach_m + 1.0);
+  YAML::Node grid = planner["planner"]["grid"];
+  if (!grid["half_extent_m"] || grid["half_extent_m"].as<double>() < needed_m) grid["half_extent_m"] = needed_m;
   f.planner = save(planner, out_dir + "/planner.yaml", why);
+  YAML::Node mapper = load(src + "/config/mapper/mapper.yaml");
+  if (!mapper["obstacles_half_xy_m"] || mapper["obstacles_half_xy_m"].as<double>() < needed_m)
+    mapper["obstacles_half_xy_m"] = needed_m;
+  const std::string mapper_file = save(mapper, out_dir + "/mapper.yaml", why);
 
   YAML::Node deploy = load(src + "/deploy/all_in_one.yaml");
   deploy["domain"] = domain_id;
@@ -130,6 +143,7 @@ FlightFiles write_flight_files(const MissionSpec& m, const std::string& src, con
       if (name == "sim") c["config"] = f.sim;
       else if (name == "sensors") c["config"] = f.sensors;
       else if (name == "planner") c["config"] = f.planner;
+      else if (name == "mapper") c["config"] = mapper_file;
       else if (c["config"]) c["config"] = snapshot(src, c["config"].as<std::string>(), out_dir, c["name"].as<std::string>() + ".yaml");
       if (name == "mapper" || name == "planner") {
         YAML::Node args = c["args"];
