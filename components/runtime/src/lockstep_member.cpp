@@ -34,6 +34,18 @@ struct AckSignal {
   }
 };
 
+std::vector<msg::TopicCount> to_msg(const std::vector<LockstepTopicCount>& counts) {
+  std::vector<msg::TopicCount> out;
+  for (const LockstepTopicCount& c : counts) {
+    msg::TopicCount t;
+    t.topic(c.topic);
+    t.count(c.count);
+    t.matched(c.matched);
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
 }  // namespace
 
 bool lockstep_sample_due(std::int64_t source_t_ns, std::int64_t tick_ns) {
@@ -67,20 +79,8 @@ struct LockstepMember::Impl {
     ack.header().t_ns(last_tick_ns.load());
     ack.header().seq(seq++);
     const LockstepCounts counts = participant.lockstep_counts();
-    for (const LockstepTopicCount& c : counts.sent) {
-      msg::TopicCount t;
-      t.topic(c.topic);
-      t.count(c.count);
-      t.matched(c.matched);
-      ack.sent().push_back(std::move(t));
-    }
-    for (const LockstepTopicCount& c : counts.received) {
-      msg::TopicCount t;
-      t.topic(c.topic);
-      t.count(c.count);
-      t.matched(c.matched);
-      ack.received().push_back(std::move(t));
-    }
+    ack.sent(to_msg(counts.sent));
+    ack.received(to_msg(counts.received));
     acks.publish(ack);
   }
 
