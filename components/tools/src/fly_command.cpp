@@ -25,7 +25,7 @@ struct FlyCourseFlags {
   DdsFlags dds;
   std::string vehicle = "mav1";
   bool use_sim_time = false;
-  double period_s = 0.5;
+  double period_s = 0.1;  // the planner's rate: the controller brakes after 0.35 s without a trajectory
   double duration_s = 0.0;
   int segments = 12;
   double speed_mps = 1.5;

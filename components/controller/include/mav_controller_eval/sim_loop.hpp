@@ -76,7 +76,9 @@ struct CourseResult {
 struct CourseOptions {
   double control_rate_hz = 20.0;
   double time_limit_s = 120.0;
-  double trajectory_period_s = 1.0;  ///< the course is re-sent (new stamp) this often, as a planner would
+  /// The course is re-sent (new stamp) this often, as the planner does (>= 10 Hz: the controller
+  /// brakes after trajectory_timeout_s, 0.35 s in config/controller/controller.yaml, without one).
+  double trajectory_period_s = 0.1;
   sim::WindOptions wind;              ///< calm by default
 };
 
