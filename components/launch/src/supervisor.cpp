@@ -67,6 +67,7 @@ struct Slot {
   LineBuffer out, err;
   std::optional<Clock::time_point> restart_at;  ///< pending restart
   bool sigterm_sent = false;
+  std::optional<Clock::time_point> kill_at;  ///< end of this child's grace period during a stop
 
   bool running() const { return pid > 0; }
 };
@@ -83,8 +84,10 @@ struct Supervisor::Impl {
   bool ran = false;
 
   bool stopping = false;
-  std::optional<Clock::time_point> kill_at;  ///< end of the grace period during a stop
-  bool kill_sent = false;
+  std::vector<std::size_t> stop_queue;           ///< slots still to get their SIGTERM, next first
+  std::optional<std::size_t> stopping_now;       ///< the slot that got the latest SIGTERM
+  std::optional<Clock::time_point> next_term_at;  ///< when the next SIGTERM goes out even so
+  bool kill_sent = false;                         ///< a second signal: everything SIGKILLed
 
   void log(const std::string& line) { sink("[launch] " + line); }
 
@@ -98,6 +101,7 @@ struct Supervisor::Impl {
   void start(Slot& s) {
     s.restart_at.reset();
     s.sigterm_sent = false;
+    s.kill_at.reset();
     try {
       const detail::Child c = detail::spawn_child(s.spec);
       s.pid = c.pid;
@@ -182,27 +186,66 @@ struct Supervisor::Impl {
     if (::kill(-s.pid, signo) != 0) ::kill(s.pid, signo);  // group gone already: the leader alone
   }
 
+  /// Children are stopped one at a time, the last started first. All at once, every DDS
+  /// participant removes its dying peers while it tears itself down on two busy cores, and
+  /// Fast DDS 2.9 then sometimes aborts in its participant-lease timer
+  /// (PDP::check_remote_participant_liveliness runs on a proxy its removal just cleared).
   void begin_stop(const std::string& reason) {
     if (stopping) return;
     stopping = true;
     log("stopping: " + reason);
-    int running = 0;
-    for (auto& s : slots) {
-      s.restart_at.reset();  // a pending restart will not happen; its last run decides `clean`
+    stop_queue.clear();
+    for (std::size_t i = slots.size(); i-- > 0;) {
+      slots[i].restart_at.reset();  // a pending restart will not happen; its last run decides `clean`
+      if (slots[i].running()) stop_queue.push_back(i);
+    }
+    if (!stop_queue.empty()) {
+      log("stopping " + std::to_string(stop_queue.size()) + " process(es) one at a time, last started first (each " +
+          format_seconds(options.grace_s) + " s from SIGTERM to SIGKILL)");
+    }
+    signal_next_in_queue(Clock::now());
+  }
+
+  /// SIGTERM to the next child of the stop that still runs.
+  void signal_next_in_queue(Clock::time_point now) {
+    stopping_now.reset();
+    next_term_at.reset();
+    while (!stop_queue.empty()) {
+      Slot& s = slots[stop_queue.front()];
+      const std::size_t index = stop_queue.front();
+      stop_queue.erase(stop_queue.begin());
       if (!s.running()) continue;
       s.sigterm_sent = true;
+      s.kill_at = now + seconds(options.grace_s);
       signal_group(s, SIGTERM);
-      ++running;
+      stopping_now = index;
+      next_term_at = now + seconds(options.stop_step_s);
+      return;
     }
-    if (running > 0) {
-      log("sent SIGTERM to " + std::to_string(running) + " process(es), waiting up to " +
-          format_seconds(options.grace_s) + " s");
+  }
+
+  /// During a stop: the next SIGTERM once the previous child ended or its step is over, and
+  /// SIGKILL for a child past its grace period.
+  void advance_stop(Clock::time_point now) {
+    if (kill_sent) return;
+    for (auto& s : slots) {
+      if (s.running() && s.kill_at && now >= *s.kill_at && !s.result.killed) {
+        log(s.spec.name + " did not stop within " + format_seconds(options.grace_s) + " s, sending SIGKILL");
+        s.result.killed = true;
+        signal_group(s, SIGKILL);
+      }
     }
-    kill_at = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.grace_s));
+    const bool previous_done = !stopping_now || !slots[*stopping_now].running();
+    if (previous_done || (next_term_at && now >= *next_term_at)) signal_next_in_queue(now);
+  }
+
+  static Clock::duration seconds(double s) {
+    return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
   }
 
   void kill_remaining(const std::string& why) {
     kill_sent = true;
+    stop_queue.clear();
     for (auto& s : slots) {
       if (!s.running()) continue;
       log(s.spec.name + " " + why + ", sending SIGKILL");
@@ -244,7 +287,12 @@ struct Supervisor::Impl {
       until = std::min(until, start + std::chrono::duration_cast<Clock::duration>(
                                           std::chrono::duration<double>(*options.duration_s)));
     }
-    if (kill_at && !kill_sent) until = std::min(until, *kill_at);
+    if (stopping && !kill_sent) {
+      if (next_term_at) until = std::min(until, *next_term_at);
+      for (const auto& s : slots) {
+        if (s.running() && s.kill_at && !s.result.killed) until = std::min(until, *s.kill_at);
+      }
+    }
     const auto ms = std::chrono::ceil<std::chrono::milliseconds>(until - now).count();
     return static_cast<int>(std::max<long long>(ms, 0));
   }
@@ -268,9 +316,7 @@ struct Supervisor::Impl {
           now - start >= std::chrono::duration<double>(*options.duration_s)) {
         begin_stop("duration of " + format_seconds(*options.duration_s) + " s elapsed");
       }
-      if (stopping && !kill_sent && now >= *kill_at) {
-        kill_remaining("did not stop within " + format_seconds(options.grace_s) + " s");
-      }
+      if (stopping) advance_stop(now);
       for (auto& s : slots) {
         if (s.restart_at && now >= *s.restart_at) this->start(s);
       }

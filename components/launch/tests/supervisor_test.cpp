@@ -12,6 +12,8 @@
 
 #include <cerrno>
 #include <chrono>
+#include <string>
+#include <vector>
 
 using mav::launch::RestartPolicy;
 using mav::launch::RestartSpec;
@@ -63,6 +65,47 @@ TEST(Supervisor, PrefixesLinesOfTwoChildrenAndStopsThemCleanly) {
   }
   // Every line is whole and prefixed.
   for (const auto& l : h.lines()) EXPECT_EQ(l.front(), '[') << l;
+}
+
+/// Index of the first line containing `text`, or the number of lines if none does.
+std::size_t first_line_with(const std::vector<std::string>& lines, const std::string& text) {
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i].find(text) != std::string::npos) return i;
+  }
+  return lines.size();
+}
+
+TEST(Supervisor, StopsChildrenOneAtATimeLastStartedFirst) {
+  SupervisorHarness h({child_spec("first", {}), child_spec("second", {}), child_spec("third", {})}, quiet());
+  for (const char* name : {"[first] ready", "[second] ready", "[third] ready"}) ASSERT_TRUE(h.wait_for(name)) << h.dump();
+  EXPECT_EQ(h.stop(), 0) << h.dump();
+  const auto lines = h.lines();
+  const std::size_t third_gone = first_line_with(lines, "[launch] third stopped (exited with status 0)");
+  const std::size_t second_term = first_line_with(lines, "[second] got SIGTERM");
+  const std::size_t second_gone = first_line_with(lines, "[launch] second stopped (exited with status 0)");
+  const std::size_t first_term = first_line_with(lines, "[first] got SIGTERM");
+  const std::size_t first_gone = first_line_with(lines, "[launch] first stopped (exited with status 0)");
+  ASSERT_LT(first_gone, lines.size()) << h.dump();
+  EXPECT_LT(third_gone, second_term) << h.dump();  // the next SIGTERM only after the previous child ended
+  EXPECT_LT(second_gone, first_term) << h.dump();
+  EXPECT_EQ(h.count("stopping 3 process(es) one at a time, last started first"), 1u) << h.dump();
+}
+
+TEST(Supervisor, AStubbornChildDelaysTheNextSigtermByOneStepOnly) {
+  SupervisorOptions o = quiet(1.0);
+  o.stop_step_s = 0.2;
+  SupervisorHarness h({child_spec("polite", {}), child_spec("stubborn", {"--ignore-term"})}, o);
+  ASSERT_TRUE(h.wait_for("[stubborn] ready")) << h.dump();
+  ASSERT_TRUE(h.wait_for("[polite] ready")) << h.dump();
+  EXPECT_EQ(h.stop(), 1) << h.dump();
+  // polite got its SIGTERM one step after stubborn's, not after stubborn's grace period.
+  const auto lines = h.lines();
+  const std::size_t polite_gone = first_line_with(lines, "[launch] polite stopped (exited with status 0)");
+  const std::size_t stubborn_killed = first_line_with(lines, "[launch] stubborn did not stop within 1 s, sending SIGKILL");
+  ASSERT_LT(stubborn_killed, lines.size()) << h.dump();
+  EXPECT_LT(polite_gone, stubborn_killed) << h.dump();
+  EXPECT_TRUE(h.supervisor().results()[1].killed);
+  EXPECT_TRUE(h.supervisor().results()[0].clean);
 }
 
 TEST(Supervisor, RestartsACrashingChildWithDoublingBackoff) {

@@ -18,6 +18,9 @@ namespace mav::launch {
 struct SupervisorOptions {
   /// On stop, how long children get between SIGTERM and SIGKILL.
   double grace_s = 5.0;
+  /// On stop, children get SIGTERM one at a time, the last started first; the next one gets it
+  /// when the previous ended, or after this long if it has not.
+  double stop_step_s = 1.0;
   /// Stop by itself after this long (tests, demos); none means until a stop request.
   std::optional<double> duration_s;
   /// Turn SIGINT/SIGTERM into a stop while run() executes (a second one: SIGKILL at once).
