@@ -112,7 +112,8 @@ class ControllerComponent final : public runtime::Component {
         rejected_trajectories_(ctx.counters.get("trajectory.rejected_by_check")),
         rejected_states_(ctx.counters.get("state.rejected_by_controller")),
         failsafe_entries_(ctx.counters.get("failsafe.entries")),
-        steps_(ctx.counters.get("control_steps")) {
+        steps_(ctx.counters.get("control_steps")),
+        revisions_(ctx.counters.get("control_revisions")) {
     if (!options_.flight_log_csv.empty()) log_ = std::make_unique<FlightLogWriter>(options_.flight_log_csv);
     ctx_.log.info() << "model " << options_.model_file << " (dt " << controller_->model().dt_s
                     << " s), LQR closed-loop spectral radius " << controller_->lqr().spectral_radius << ", lookahead "
@@ -146,15 +147,21 @@ class ControllerComponent final : public runtime::Component {
     trajectories_ = runtime::make_subscriber<msg::TrajectoryPubSubType>(
         ctx_.participant, ctx_.topic(runtime::Stream::kTrajectory), "command",
         [this](const msg::Trajectory& m, const runtime::ReceiveInfo&) {
-          std::lock_guard<std::mutex> lock(mutex_);
-          const TrajectoryCheck check = controller_->on_trajectory(from_msg(m));
-          if (check.ok()) {
-            flown_perception_t_ns_ = m.perception_t_ns();
-          } else {
-            ++rejected_trajectories_;
-            ctx_.log.warn() << "trajectory " << m.header().seq() << " refused (" << to_string(check.reason)
-                            << "): " << check.detail << "; keeping the last good one";
+          bool accepted = false;
+          {
+            std::lock_guard<std::mutex> lock(mutex_);
+            const TrajectoryCheck check = controller_->on_trajectory(from_msg(m));
+            accepted = check.ok();
+            if (accepted) {
+              accepted_perception_t_ns_ = m.perception_t_ns();
+            } else {
+              ++rejected_trajectories_;
+              ctx_.log.warn() << "trajectory " << m.header().seq() << " refused (" << to_string(check.reason)
+                              << "): " << check.detail << "; keeping the last good one";
+            }
           }
+          // Realtime: fly it now rather than at the next grid step (lockstep: at the tick).
+          if (accepted && !ctx_.lockstep && options_.controller.revise_on_trajectory) revision(ctx_.clock.now_ns());
         },
         [this](const msg::Trajectory& m) -> std::optional<std::string> {
           if (m.vehicle_id() != ctx_.vehicle_id) return "trajectory of vehicle '" + m.vehicle_id() + "'";
@@ -167,7 +174,11 @@ class ControllerComponent final : public runtime::Component {
 
   void on_lockstep_tick(std::int64_t t_ns) override {
     if (next_ns_ < 0) next_ns_ = t_ns;
-    if (t_ns >= next_ns_) control_step(t_ns);
+    if (t_ns >= next_ns_) {
+      control_step(t_ns);
+    } else if (options_.controller.revise_on_trajectory) {
+      revision(t_ns);  // sends only for a trajectory that arrived since the last command
+    }
   }
 
   void stop() override {
@@ -202,19 +213,44 @@ class ControllerComponent final : public runtime::Component {
     // After a stall (a paused sim clock) skip to now, never burst.
     next_ns_ += period_ns_;
     if (next_ns_ <= now) next_ns_ = now + period_ns_;
+    std::lock_guard<std::mutex> sending(send_mutex_);  // commands leave in the order computed
     ControlOutput out;
     std::int64_t perception_t_ns = 0;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       out = controller_->step(now);
-      if (out.mode == ControllerMode::kTracking) perception_t_ns = flown_perception_t_ns_;
+      if (out.mode == ControllerMode::kTracking) perception_t_ns = accepted_perception_t_ns_;
     }
     if (!out.step_accepted) return;
     ++steps_;
+    send(out, perception_t_ns);
+    wind_pub_.publish(to_msg(out.wind, now, ctx_.vehicle_id, seq_ - 1));
+    if (log_ && out.mode != ControllerMode::kNoState && !log_->append({now, out.x, out.u_world})) {
+      ctx_.log.error() << "flight log " << log_->path() << ": write failed, logging stopped";
+      log_.reset();
+    }
+  }
+
+  /// A new trajectory between two grid steps, flown at once (Controller::revise).
+  void revision(std::int64_t now) {
+    std::lock_guard<std::mutex> sending(send_mutex_);
+    ControlOutput out;
+    std::int64_t perception_t_ns = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      out = controller_->revise(now);
+      if (!out.step_accepted) return;
+      perception_t_ns = accepted_perception_t_ns_;
+    }
+    ++revisions_;
+    send(out, perception_t_ns);
+  }
+
+  /// The command of a step or revision, with the perception stamp of the trajectory it flies.
+  void send(const ControlOutput& out, std::int64_t perception_t_ns) {
     msg::AttitudeCommand command = to_msg(out.command, ctx_.vehicle_id, seq_);
     command.trajectory_perception_t_ns(perception_t_ns);
     command_pub_.publish(command);
-    wind_pub_.publish(to_msg(out.wind, now, ctx_.vehicle_id, seq_));
     ++seq_;
     if (out.mode != previous_mode_) {
       const bool failsafe = out.mode == ControllerMode::kBraking || out.mode == ControllerMode::kHolding;
@@ -227,26 +263,24 @@ class ControllerComponent final : public runtime::Component {
       }
       previous_mode_ = out.mode;
     }
-    if (log_ && out.mode != ControllerMode::kNoState && !log_->append({now, out.x, out.u_world})) {
-      ctx_.log.error() << "flight log " << log_->path() << ": write failed, logging stopped";
-      log_.reset();
-    }
   }
 
   runtime::ComponentContext& ctx_;
   ControllerNodeOptions options_;
-  mutable std::mutex mutex_;
+  mutable std::mutex mutex_;  // the controller and the perception stamps
+  std::mutex send_mutex_;     // taken before mutex_: a step or revision computes and sends as one
   std::unique_ptr<Controller> controller_;
   std::int64_t period_ns_;
   std::atomic<std::uint64_t>& rejected_trajectories_;
   std::atomic<std::uint64_t>& rejected_states_;
   std::atomic<std::uint64_t>& failsafe_entries_;
   std::atomic<std::uint64_t>& steps_;
+  std::atomic<std::uint64_t>& revisions_;
   std::unique_ptr<FlightLogWriter> log_;
   std::uint32_t seq_ = 0;
   std::int64_t next_ns_ = -1;  // the next step on the model's grid (control thread or lockstep tick)
   ControllerMode previous_mode_ = ControllerMode::kNoState;
-  std::int64_t flown_perception_t_ns_ = 0;  // guarded by mutex_: the latency chain's last link
+  std::int64_t accepted_perception_t_ns_ = 0;  // guarded by mutex_: the latency chain's last link
   runtime::Publisher<msg::AttitudeCommandPubSubType> command_pub_;
   runtime::Publisher<msg::WindEstimatePubSubType> wind_pub_;
   runtime::Subscriber<msg::VehicleStatePubSubType> states_;

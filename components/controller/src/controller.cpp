@@ -71,7 +71,7 @@ ControllerOptions ControllerOptions::from_config(const config::Node& node) {
   if (node.is_null()) return o;
   node.reject_unknown_keys({"q_diag", "r_diag", "max_spectral_radius", "lookahead_m", "max_tilt_rad",
                             "max_tilt_rate_radps", "max_yaw_rate_radps", "climb_gain_per_s", "max_climb_rate_mps",
-                            "trajectory_timeout_s", "state_timeout_s", "brake_done_speed_mps", "max_brake_s", "end_decel_mps2", "wind_correction",
+                            "trajectory_timeout_s", "state_timeout_s", "brake_done_speed_mps", "max_brake_s", "end_decel_mps2", "wind_correction", "revise_on_trajectory",
                             "wind", "trajectory"});
   std::vector<double> q(o.q_diag.data(), o.q_diag.data() + kStateDim);
   std::vector<double> r(o.r_diag.data(), o.r_diag.data() + kInputDim);
@@ -94,6 +94,7 @@ ControllerOptions ControllerOptions::from_config(const config::Node& node) {
   o.max_brake_s = node.get_double("max_brake_s", o.max_brake_s, {1e-3, 60.0});
   o.end_decel_mps2 = node.get_double("end_decel_mps2", o.end_decel_mps2, {1e-3, 20.0});
   o.wind_correction = node.get_bool("wind_correction", o.wind_correction);
+  o.revise_on_trajectory = node.get_bool("revise_on_trajectory", o.revise_on_trajectory);
   o.wind = WindEstimatorOptions::from_config(node.child("wind", false));
   o.trajectory = TrajectoryCheckOptions::from_config(node.child("trajectory", false));
   o.validate();
@@ -140,6 +141,7 @@ TrajectoryCheck Controller::on_trajectory(const Trajectory& t) {
   }
   trajectory_ = t;
   trajectory_fresh_ = true;
+  trajectory_since_command_ = true;
   pursuit_hint_ = 0;
   return c;
 }
@@ -160,6 +162,7 @@ ControlOutput Controller::step(std::int64_t t_ns) {
   }
   have_step_ = true;
   last_step_t_ns_ = t_ns;
+  trajectory_since_command_ = false;
   out.command.t_ns = t_ns;
   const double dt = model_.dt_s;
 
@@ -168,6 +171,7 @@ ControlOutput Controller::step(std::int64_t t_ns) {
     mode_ = ControllerMode::kNoState;
     have_prev_ = false;  // the next error would span the gap
     last_u_.setZero();
+    last_u_t_ns_ = t_ns;
     out.mode = mode_;
     out.wind = wind_.estimate();
     return out;  // level hover: the default command
@@ -182,9 +186,52 @@ ControlOutput Controller::step(std::int64_t t_ns) {
     if (std::abs(gap - dt) <= 0.25 * dt) wind_.update(s.t_ns, prev_x_, prev_u_, x);
   }
   out.wind = wind_.estimate();
-  const StateVector w = options_.wind_correction ? out.wind.applied_bias() : StateVector::Zero();
 
-  // Mode transitions.
+  update_mode(t_ns, s);
+  const InputVector u = command(s, x, dt, out);
+
+  have_prev_ = true;
+  prev_state_t_ns_ = s.t_ns;
+  prev_x_ = x;
+  prev_u_ = u;
+  interval_u_integral_s_.setZero();
+  segment_start_t_ns_ = t_ns;
+  segment_u_ = u;
+  return out;
+}
+
+ControlOutput Controller::revise(std::int64_t t_ns) {
+  ControlOutput out;
+  out.step_accepted = false;
+  out.mode = mode_;
+  out.command.t_ns = t_ns;
+  out.wind = wind_.estimate();
+  const double dt = model_.dt_s;
+  const auto grid_end_t_ns = last_step_t_ns_ + static_cast<std::int64_t>(std::llround(dt * 1e9));
+  const bool in_interval = have_step_ && have_prev_ && t_ns > last_u_t_ns_ && t_ns < grid_end_t_ns;
+  const bool state_fresh =
+      state_ && static_cast<double>(t_ns - state_->t_ns) * 1e-9 <= options_.state_timeout_s;
+  if (!in_interval || !state_fresh || !trajectory_since_command_ || !trajectory_fresh_ ||
+      mode_ == ControllerMode::kNoState)
+    return out;
+  out.step_accepted = true;
+  trajectory_since_command_ = false;
+  const VehicleStateInput& s = *state_;
+  const StateVector x = s.model_state();
+  out.x = x;
+
+  update_mode(t_ns, s);
+  const InputVector u = command(s, x, static_cast<double>(t_ns - last_u_t_ns_) * 1e-9, out);
+
+  // The model's input over this grid interval: each command weighted by how long it is flown.
+  interval_u_integral_s_ += segment_u_ * (static_cast<double>(t_ns - segment_start_t_ns_) * 1e-9);
+  segment_start_t_ns_ = t_ns;
+  segment_u_ = u;
+  prev_u_ = (interval_u_integral_s_ + u * (static_cast<double>(grid_end_t_ns - t_ns) * 1e-9)) / dt;
+  return out;
+}
+
+void Controller::update_mode(std::int64_t t_ns, const VehicleStateInput& s) {
   if (trajectory_fresh_ && static_cast<double>(t_ns - trajectory_->stamp_t_ns) * 1e-9 > options_.trajectory_timeout_s)
     trajectory_fresh_ = false;
   if (trajectory_fresh_) {
@@ -200,6 +247,11 @@ ControlOutput Controller::step(std::int64_t t_ns) {
     mode_ = ControllerMode::kHolding;
     hold_pos_w_m_ = s.pos_w_m;
   }
+}
+
+InputVector Controller::command(const VehicleStateInput& s, const StateVector& x, double since_last_command_s,
+                                ControlOutput& out) {
+  const StateVector w = options_.wind_correction ? out.wind.applied_bias() : StateVector::Zero();
 
   // 2. Reference and the error the LQR sees.
   StateVector x_ref = x;
@@ -234,7 +286,8 @@ ControlOutput Controller::step(std::int64_t t_ns) {
   // Keep the reference yaw next to the vehicle's so the steady input sees no 2 pi jump.
   x_ref(kYaw) = x(kYaw) - e(kYaw);
 
-  // 3-4. Steady input, LQR, limits.
+  // 3-4. Steady input, LQR, limits; the tilt rate over the time since the last command (at most
+  // one model step, as after a stall the limit would otherwise allow a jump).
   const InputVector u_ss = steady_input(x_ref, w);
   InputVector u = u_ss - lqr_.K * e;
   Eigen::Vector2d tilt = u.head<2>();
@@ -243,7 +296,7 @@ ControlOutput Controller::step(std::int64_t t_ns) {
     tilt *= options_.max_tilt_rad / tilt.norm();
     sat = true;
   }
-  const double max_step = options_.max_tilt_rate_radps * dt;
+  const double max_step = options_.max_tilt_rate_radps * std::min(since_last_command_s, model_.dt_s);
   for (int i = 0; i < 2; ++i) {
     const double lo = last_u_(i) - max_step, hi = last_u_(i) + max_step;
     if (tilt(i) < lo || tilt(i) > hi) sat = true;
@@ -256,6 +309,7 @@ ControlOutput Controller::step(std::int64_t t_ns) {
   }
   u << tilt, yaw_rate;
   last_u_ = u;
+  last_u_t_ns_ = out.command.t_ns;
 
   // 5. To the autopilot.
   const Eigen::Vector2d body = body_tilt_from_world(u(kRollW), u(kPitchW), s.yaw_rad);
@@ -268,18 +322,13 @@ ControlOutput Controller::step(std::int64_t t_ns) {
   out.command.climb_rate_mps =
       std::clamp(options_.climb_gain_per_s * (z_ref - s.pos_w_m.z()), -options_.max_climb_rate_mps, options_.max_climb_rate_mps);
 
-  have_prev_ = true;
-  prev_state_t_ns_ = s.t_ns;
-  prev_x_ = x;
-  prev_u_ = u;
-
   out.mode = mode_;
   out.u_world = u;
   out.u_steady = u_ss;
   out.x_ref = x_ref;
   out.error = e;
   out.saturated = sat;
-  return out;
+  return u;
 }
 
 }  // namespace mav::controller

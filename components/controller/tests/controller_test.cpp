@@ -309,3 +309,76 @@ TEST(Controller, CommandDoesNotDependOnWhereTheVehicleIs) {
     EXPECT_LT(max_diff, 1e-9) << "correction " << correction;
   }
 }
+
+TEST(Controller, ReviseFliesANewTrajectoryAtOnceAndOnlyWithinTheGridInterval) {
+  Controller c(model(), options());
+  Plant p;
+  for (int k = 0; k < 40; ++k) {  // 2 s along y = 0
+    c.on_state(p.state());
+    if (k % 10 == 0) {
+      ASSERT_TRUE(c.on_trajectory(straight(p.t_ns + 1)).ok());
+    }
+    p.apply(c.step(p.t_ns));
+  }
+  c.on_state(p.state());
+  const ControlOutput grid = c.step(p.t_ns);
+  EXPECT_FALSE(c.revise(p.t_ns + 20'000'000).step_accepted);  // no trajectory since the step
+
+  // A trajectory 2 m to the left arrives 20 ms into the interval: flown at once.
+  ASSERT_TRUE(c.on_trajectory(straight(p.t_ns + 20'000'000, 30.0, 2.0)).ok());
+  const ControlOutput now = c.revise(p.t_ns + 20'000'000);
+  ASSERT_TRUE(now.step_accepted);
+  EXPECT_EQ(now.mode, ControllerMode::kTracking);
+  EXPECT_EQ(now.command.t_ns, p.t_ns + 20'000'000);
+  EXPECT_GT(now.x_ref(kY), grid.x_ref(kY) + 1.0);  // the carrot is on the new line
+  // The tilt towards it is rate limited over the 20 ms since the grid command, not a full step.
+  EXPECT_LE(std::abs(now.u_world(kRollW) - grid.u_world(kRollW)), options().max_tilt_rate_radps * 0.020 + 1e-12);
+  EXPECT_FALSE(c.revise(p.t_ns + 30'000'000).step_accepted);  // one revision per trajectory
+
+  // A trajectory at or after the interval's end waits for the grid step.
+  ASSERT_TRUE(c.on_trajectory(straight(p.t_ns + 30'000'000, 30.0, 2.0)).ok());
+  EXPECT_FALSE(c.revise(p.t_ns + kDtNs).step_accepted);
+  EXPECT_TRUE(c.step(p.t_ns + kDtNs).step_accepted);
+}
+
+TEST(Controller, ReviseWithoutAFreshStateSendsNothing) {
+  Controller c(model(), options());
+  Plant p;
+  c.on_state(p.state());
+  ASSERT_TRUE(c.on_trajectory(straight(1)).ok());
+  EXPECT_EQ(c.step(0).mode, ControllerMode::kTracking);
+  EXPECT_EQ(c.step(300'000'000).mode, ControllerMode::kNoState);  // the state is 0.3 s old
+  ASSERT_TRUE(c.on_trajectory(straight(310'000'000)).ok());
+  EXPECT_FALSE(c.revise(320'000'000).step_accepted);
+}
+
+TEST(Controller, WindEstimateStaysExactWhenEveryIntervalIsRevised) {
+  // The plant credits each grid interval with the time-weighted mean of the commands flown in
+  // it (what revise() assumes); the one-step error the estimator sees is then the disturbance
+  // alone, so the bias converges to it as without revisions.
+  Controller c(model(), options());
+  Plant p;
+  p.d(kVy) = 0.04;
+  p.d(kY) = 0.5 * 0.04 * kDt;
+  constexpr std::int64_t kRevisionNs = 20'000'000;  // 20 ms into every interval
+  int revisions = 0;
+  for (int k = 0; k < 300; ++k) {
+    c.on_state(p.state());
+    const ControlOutput first = c.step(p.t_ns);
+    ASSERT_TRUE(c.on_trajectory(straight(p.t_ns + kRevisionNs, 60.0, 0.1 * (k % 2))).ok());
+    const ControlOutput second = c.revise(p.t_ns + kRevisionNs);
+    if (second.step_accepted) ++revisions;
+    const double a = static_cast<double>(kRevisionNs) * 1e-9 / kDt;
+    const InputVector u = second.step_accepted ? InputVector(a * first.u_world + (1.0 - a) * second.u_world)
+                                               : first.u_world;
+    p.x = p.m.predict(p.x, u) + p.d;
+    p.z += kDt * first.command.climb_rate_mps;
+    p.t_ns += kDtNs;
+    if (k > 100) {
+      EXPECT_TRUE(first.wind.applied) << k;
+      EXPECT_NEAR(first.wind.bias(kVy), 0.04, 1e-9) << k;
+      EXPECT_NEAR(first.wind.bias(kVx), 0.0, 1e-9) << k;
+    }
+  }
+  EXPECT_GT(revisions, 290);
+}

@@ -4,7 +4,7 @@
 // drives the error to it, the online wind bias (Eq. 9) is fed forward, and a failsafe brakes and
 // hovers when the trajectory or the state goes stale.
 //
-// One step, at the model's rate:
+// One step, at the model's rate (revise() re-runs 2-5 between two steps for a new trajectory):
 //   1. wind: e = x(t) - (A x(t-1) + B u(t-1)) into the WindEstimator (when the previous state
 //      is exactly one model step old);
 //   2. reference: pure pursuit carrot c (lookahead L) on the trajectory; reference velocity
@@ -71,6 +71,9 @@ struct ControllerOptions {
   double end_decel_mps2 = 1.0;
   /// Feed the wind bias forward (false: estimate it, but fly the original model).
   bool wind_correction = true;
+  /// The node flies a trajectory that arrives between two grid steps at once (revise()) instead
+  /// of at the next step: up to one model step less camera -> command latency.
+  bool revise_on_trajectory = true;
   WindEstimatorOptions wind;            ///< key `wind:`
   TrajectoryCheckOptions trajectory;    ///< key `trajectory:`
 
@@ -110,8 +113,17 @@ class Controller {
   /// Checks the trajectory against the latest state (trajectory_check.hpp); accepted ones
   /// replace the current one, refused ones are counted and the last good one is kept.
   TrajectoryCheck on_trajectory(const Trajectory& trajectory);
-  /// One control step at t_ns.
+  /// One control step at t_ns, on the model's grid (every dt).
   ControlOutput step(std::int64_t t_ns);
+  /// A revision of the current grid interval at t_ns (last step < t_ns < last step + dt), for a
+  /// trajectory accepted since: the same command law on it now instead of at the next grid
+  /// step, so a new plan reaches the vehicle without waiting up to one model step (half of the
+  /// camera -> command latency's spread). The wind estimator is not stepped; the input the
+  /// model is credited with for the interval (Eq. 9's u(t)) becomes the time-weighted mean of
+  /// the commands flown in it: the model holds u over dt, and to first order the state change
+  /// is linear in its integral. step_accepted is false (nothing to send) outside the
+  /// interval, without a fresh trajectory and state, or before the first command.
+  ControlOutput revise(std::int64_t t_ns);
 
   ControllerMode mode() const { return mode_; }
   const LqrDesign& lqr() const { return lqr_; }
@@ -127,6 +139,10 @@ class Controller {
 
  private:
   InputVector steady_input(const StateVector& x_ref, const StateVector& w) const;
+  /// Failsafe transitions at t_ns (trajectory timeout, braking done).
+  void update_mode(std::int64_t t_ns, const VehicleStateInput& s);
+  /// Steps 2-5 for the current mode; fills `out`'s command and diagnostics, returns u.
+  InputVector command(const VehicleStateInput& s, const StateVector& x, double since_last_command_s, ControlOutput& out);
 
   LinearModel model_;
   ControllerOptions options_;
@@ -137,6 +153,7 @@ class Controller {
   std::optional<VehicleStateInput> state_;
   std::optional<Trajectory> trajectory_;
   bool trajectory_fresh_ = false;  ///< accepted and not yet timed out
+  bool trajectory_since_command_ = false;  ///< accepted after the last step or revision
   std::size_t pursuit_hint_ = 0;
   ControllerMode mode_ = ControllerMode::kNoState;
   Eigen::Vector3d hold_pos_w_m_ = Eigen::Vector3d::Zero();
@@ -151,6 +168,12 @@ class Controller {
   StateVector prev_x_ = StateVector::Zero();
   InputVector prev_u_ = InputVector::Zero();
   InputVector last_u_ = InputVector::Zero();
+  std::int64_t last_u_t_ns_ = 0;  ///< when last_u_ was sent (grid step or revision)
+  // The commands flown in the current grid interval (revise()): the integral up to the start
+  // of the current segment, and that segment's start and command.
+  InputVector interval_u_integral_s_ = InputVector::Zero();
+  std::int64_t segment_start_t_ns_ = 0;
+  InputVector segment_u_ = InputVector::Zero();
 
   std::uint64_t rejected_trajectories_ = 0, rejected_states_ = 0;
   TrajectoryRejection last_rejection_ = TrajectoryRejection::kNone;
