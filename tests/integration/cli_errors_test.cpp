@@ -129,6 +129,20 @@ TEST(CliErrors, MissionFasterThanItsPlannerLibraryNamesTheSpeedAndTheLibrary) {
   EXPECT_EQ(fast.exit_code, 0) << fast.err;
 }
 
+TEST(CliErrors, ASpeedGivenOutsideTheMissionIsCheckedAgainstItsLibraryToo) {
+  const std::string src = std::getenv("MAV_SOURCE_DIR") ? std::getenv("MAV_SOURCE_DIR") : ".";
+  expect_one_line_error(run_command(bin_dir() + "/mav fly --mission " + src + "/config/missions/demo.yaml --speed 3 --dry-run --out " +
+                                    ::testing::TempDir() + "/too_fast_cli"),
+                        {"command line", "--speed", "1.5 m/s", "library.txt", "got 3"});
+  const auto campaign = write_file("campaign_too_fast.yaml", "densities:\n  high: " + src +
+                                                                 "/config/missions/high_density.yaml\nmodes: [multi]\n"
+                                                                 "seeds: [1]\ndistance_per_flight_m: 10\n"
+                                                                 "min_distance_per_cell_m: 10\nspeed_mps: 3\n");
+  expect_one_line_error(run_command(bin_dir() + "/mav eval flight --campaign " + campaign + " --out " +
+                                    ::testing::TempDir() + "/too_fast_campaign"),
+                        {campaign, "speed_mps", "1.5 m/s", "got 3"});
+}
+
 TEST(CliErrors, FlyRefusesAnUnknownMode) {
   const std::string src = std::getenv("MAV_SOURCE_DIR") ? std::getenv("MAV_SOURCE_DIR") : ".";
   const auto r = run_command(bin_dir() + "/mav fly --mission " + src + "/config/missions/demo.yaml --mode dead_reckoning");

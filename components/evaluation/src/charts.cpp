@@ -115,6 +115,10 @@ cv::Mat draw_bar_chart(const BarChart& chart, cv::Size size_px) {
                                   std::to_string(s.values.size()) + " values for " +
                                   std::to_string(chart.categories.size()) + " categories");
     }
+    if (!s.lower_bounds.empty() && s.lower_bounds.size() != s.values.size()) {
+      throw std::invalid_argument("draw_bar_chart: series '" + s.name + "' has " + std::to_string(s.lower_bounds.size()) +
+                                  " lower-bound flags for " + std::to_string(s.values.size()) + " values");
+    }
     if (!s.errors.empty() && s.errors.size() != s.values.size()) {
       throw std::invalid_argument("bar chart '" + chart.title + "': series '" + s.name + "' has " +
                                   std::to_string(s.errors.size()) + " errors for " +
@@ -162,7 +166,13 @@ cv::Mat draw_bar_chart(const BarChart& chart, cv::Size size_px) {
         cv::line(image, cv::Point(mid - cap, lo), cv::Point(mid + cap, lo), kBlack, 1, cv::LINE_8);
         label_px = std::min(label_px, hi);
       }
-      put_centered(image, format_tick(v), cv::Point((left + right) / 2, label_px - 10), 0.4);
+      const bool lower_bound = !chart.series[s].lower_bounds.empty() && chart.series[s].lower_bounds[g];
+      if (lower_bound) {  // the true value lies above: an arrow up from the bar's top
+        const int mid = (left + right) / 2;
+        cv::arrowedLine(image, cv::Point(mid, label_px - 2), cv::Point(mid, label_px - 22), kBlack, 1, cv::LINE_8, 0, 0.3);
+        label_px -= 22;
+      }
+      put_centered(image, (lower_bound ? ">=" : "") + format_tick(v), cv::Point((left + right) / 2, label_px - 10), 0.4);
     }
     put_centered(image, chart.categories[g],
                  cv::Point(static_cast<int>(f.area.x + group_w * (g + 0.5)), f.area.y + f.area.height + 18), 0.5);

@@ -90,3 +90,24 @@ TEST(Charts, ErrorBarsSpanValuePlusMinusError) {
   chart.series[0].errors = {1.0, 2.0};
   EXPECT_THROW(draw_bar_chart(chart), std::invalid_argument);
 }
+
+TEST(Charts, ALowerBoundBarGetsAnArrowUpAboveIt) {
+  BarChart chart;
+  chart.categories = {"a", "b"};
+  chart.series = {{"one", {2.0, 2.0}, cv::Scalar(0, 0, 255), {}, {false, true}}};
+  chart.y_max = 4.0;
+  const cv::Mat image = draw_bar_chart(chart, cv::Size(400, 300));
+  // Above each bar's centre, between the bar's top and the label: black only over the bound.
+  const int area_w = 400 - 100, bar_top = 40 + (300 - 100) / 2;
+  auto black_above = [&](int x) {
+    int n = 0;
+    for (int y = bar_top - 20; y < bar_top - 4; ++y) {
+      for (int dx = -2; dx <= 2; ++dx) n += image.at<cv::Vec3b>(y, x + dx) == cv::Vec3b(0, 0, 0) ? 1 : 0;
+    }
+    return n;
+  };
+  EXPECT_EQ(black_above(80 + area_w / 4), 0);
+  EXPECT_GE(black_above(80 + 3 * area_w / 4), 10);
+  chart.series[0].lower_bounds = {true};
+  EXPECT_THROW(draw_bar_chart(chart), std::invalid_argument);
+}

@@ -18,6 +18,7 @@
 #include "mav_evaluation/charts.hpp"
 #include "mav_runtime/paths.hpp"
 #include "mission_flight.hpp"
+#include "mission_spec.hpp"
 
 namespace mav::tools {
 
@@ -60,11 +61,15 @@ void write_chart(const std::string& path, const CampaignSpec& spec, const std::v
     evaluation::BarSeries s{mode, {}, cv::Scalar(-1, -1, -1), {}};
     for (const auto& d : spec.densities) {
       double v = NAN, e = 0.0;
+      bool lower_bound = false;
       for (const CampaignCell& c : cells) {
-        if (c.density == d.name && c.mode == mode) v = c.distance_per_intervention_m, e = c.standard_error_m;
+        if (c.density == d.name && c.mode == mode) {
+          v = c.distance_per_intervention_m, e = c.standard_error_m, lower_bound = c.lower_bound;
+        }
       }
       s.values.push_back(v);
       s.errors.push_back(e);
+      s.lower_bounds.push_back(lower_bound);
     }
     chart.series.push_back(s);
   }
@@ -126,6 +131,12 @@ void write_index(const std::string& out, const CampaignSpec& spec, const std::ve
 
 int run_eval_flight(const EvalFlightFlags& f) {
   const CampaignSpec spec = CampaignSpec::load(f.campaign, runtime::source_dir());
+  // Every mission at the campaign's speed before the first flight, not hours into the campaign.
+  if (spec.speed_mps) {
+    for (const auto& d : spec.densities) {
+      MissionSpec::load(d.mission, runtime::source_dir()).override_speed(*spec.speed_mps, spec.file, "speed_mps");
+    }
+  }
   std::filesystem::create_directories(f.out);
   std::vector<std::pair<std::string, std::string>> cells_to_fly;
   for (const auto& d : spec.densities) {
@@ -172,6 +183,8 @@ int run_eval_flight(const EvalFlightFlags& f) {
         r.seed = seed;
         r.mode = mode;
         r.speed_mps = spec.speed_mps;
+        r.speed_source = spec.file;
+        r.speed_key = "speed_mps";
         r.distance_m = spec.distance_per_flight_m;
         r.lockstep = spec.lockstep;
         r.out = dir;

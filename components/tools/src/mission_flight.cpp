@@ -96,7 +96,7 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   MissionSpec m = MissionSpec::load(req.mission, src);
   if (req.seed) m.seed = req.seed;
   if (!req.mode.empty()) m.mode = req.mode;
-  if (req.speed_mps) m.speed_mps = *req.speed_mps;
+  if (req.speed_mps) m.override_speed(*req.speed_mps, req.speed_source, req.speed_key);
   if (req.distance_m) m.distance_m = *req.distance_m;
   const int domain = req.domain >= 0 ? req.domain : 1 + static_cast<int>(::getpid() % 229);
   MissionFlightOutcome outcome;
@@ -370,7 +370,8 @@ void add_fly_mission_options(CLI::App& fly) {
       ->check(CLI::ExistingFile);
   fly.add_option("--seed", r.seed, "forest and wind seed (instead of the mission's)");
   fly.add_option("--mode", r.mode, "Fig. 9 mode")->check(CLI::IsMember({"multi", "single", "reactive", "oracle"}));
-  fly.add_option("--speed", r.speed_mps, "commanded speed, m/s")->check(CLI::Range(0.2, 1.5));
+  fly.add_option("--speed", r.speed_mps, "commanded speed, m/s (at most the planner library's design speed)")
+      ->check(CLI::Range(0.2, 3.0));
   fly.add_option("--distance", r.distance_m, "stop after this distance, m")->check(CLI::Range(1.0, 1e6));
   auto* realtime = fly.add_flag("--realtime", flags->realtime, "simulator paced by the wall clock (the default)");
   fly.add_flag("--lockstep", r.lockstep,

@@ -13,6 +13,8 @@ struct MissionFlightRequest {
   std::optional<int> seed;             ///< replaces the mission's
   std::string mode;                    ///< empty: the mission's
   std::optional<double> speed_mps, distance_m;
+  /// Where speed_mps came from, for the refusal of a speed above the library's design speed.
+  std::string speed_source = "command line", speed_key = "--speed";
   std::string out;                     ///< empty: /tmp/mav_flight_<pid>
   int domain = -1;                     ///< -1: derived from the process id
   std::string transport;               ///< empty: the deploy file's (shared memory)

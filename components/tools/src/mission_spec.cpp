@@ -7,6 +7,22 @@
 
 namespace mav::tools {
 
+namespace {
+
+std::string library_speed_limit(double design_mps, const std::string& library_path) {
+  return "at most the planner library's design speed (" + config::format_number(design_mps) + " m/s, " + library_path +
+         "); a faster mission names a library built for it (planner_library)";
+}
+
+}  // namespace
+
+void MissionSpec::override_speed(double speed, const std::string& source, const std::string& key) {
+  if (library_speed_mps > 0.0 && speed > library_speed_mps + 1e-9)
+    throw config::ConfigError(source, key, library_speed_limit(library_speed_mps, library_path_) + " of mission " + file,
+                              config::format_number(speed));
+  speed_mps = speed;
+}
+
 MissionSpec MissionSpec::load(const std::string& path, const std::string& source_dir) {
   const config::Node n = config::Node::load_file(path);
   MissionSpec m;
@@ -31,12 +47,11 @@ MissionSpec MissionSpec::load(const std::string& path, const std::string& source
     m.planner_library = library_path;
   }
   if (std::filesystem::exists(library_path)) {
-    const double design_mps = planner::load_library(library_path).options.speed_mps;
-    if (m.speed_mps > design_mps + 1e-9)
-      n.fail("speed_mps", "at most the planner library's design speed (" + config::format_number(design_mps) +
-                              " m/s, " + library_path + "); a faster mission names a library built for it (planner_library)",
-             config::format_number(m.speed_mps));
+    m.library_speed_mps = planner::load_library(library_path).options.speed_mps;
+    if (m.speed_mps > m.library_speed_mps + 1e-9)
+      n.fail("speed_mps", library_speed_limit(m.library_speed_mps, library_path), config::format_number(m.speed_mps));
   }
+  m.library_path_ = library_path;
   if (n.has("goal_w_m")) {
     const std::vector<double> g = n.get_double_list("goal_w_m", {}, 2);
     if (!std::isfinite(g[0]) || !std::isfinite(g[1])) n.fail("goal_w_m", "two finite numbers [x, y]");

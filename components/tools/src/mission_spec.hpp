@@ -24,6 +24,12 @@ struct MissionSpec {
   /// The planner's trajectory library; empty: config/planner/planner.yaml's (built for
   /// 1.5 m/s). A faster mission names a library built for its speed (its curvature limit).
   std::string planner_library;
+  /// The design speed of the library the planner flies (0: its file was not there to read).
+  double library_speed_mps = 0.0;
+  /// Replaces speed_mps by a speed given elsewhere (`source` and `key` name it: "command line"
+  /// and "--speed", or a campaign file and its key); throws config::ConfigError naming them when
+  /// it exceeds the library's design speed.
+  void override_speed(double speed_mps, const std::string& source, const std::string& key);
 
   double effective_time_limit_s() const {
     return time_limit_s > 0.0 ? time_limit_s : 3.0 * distance_m / speed_mps + 30.0;
@@ -32,6 +38,9 @@ struct MissionSpec {
   /// planner_library; unknown keys refused; relative paths from source_dir; a speed above the
   /// library's design speed refused.
   static MissionSpec load(const std::string& path, const std::string& source_dir);
+
+ private:
+  std::string library_path_;  ///< the library library_speed_mps came from (for messages)
 };
 
 }  // namespace mav::tools

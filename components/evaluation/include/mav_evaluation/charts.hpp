@@ -21,6 +21,9 @@ struct BarSeries {
   /// Error bar half-lengths (e.g. one standard error of the mean), one per category, drawn as
   /// value +- error with caps; empty: no error bars; NaN or 0: none on that bar.
   std::vector<double> errors = {};
+  /// Per category: the value is only a lower bound (e.g. distance per intervention of a cell
+  /// that had none): labelled ">= v" with an arrow up from the bar; empty: none is.
+  std::vector<bool> lower_bounds = {};
 };
 
 /// A horizontal dashed line, e.g. a target ("<= 0.3 m").
