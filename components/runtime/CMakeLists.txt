@@ -18,12 +18,13 @@ add_library(mav_runtime STATIC
   src/process_stats.cpp
   src/qos_profiles.cpp
   src/rate_meter.cpp
+  src/sharded_pubsub.cpp
   src/topics.cpp
   src/transport.cpp
   src/validators.cpp)
 target_include_directories(mav_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(mav_runtime PUBLIC mav_config mav_idl mav_link fastrtps fastcdr Threads::Threads CLI11::CLI11
+target_link_libraries(mav_runtime PUBLIC mav_config mav_idl mav_link mav_link_fec fastrtps fastcdr Threads::Threads CLI11::CLI11
                                   PRIVATE tinyxml2)
 target_compile_definitions(mav_runtime PRIVATE MAV_SOURCE_DIR_PATH="${CMAKE_SOURCE_DIR}")
 
@@ -35,6 +36,9 @@ if(MAV_BUILD_TESTS)
   # Two participants on different hosts over every transport, and the emulated link's effects.
   mav_add_test(runtime_transport_test SOURCES tests/transport_swap_test.cpp DEPS mav_runtime
                LABELS integration TIMEOUT 60)
+  # Erasure-coded frames between two participants across the emulated link.
+  mav_add_test(sharded_pubsub_test SOURCES tests/sharded_pubsub_test.cpp DEPS mav_runtime
+               LABELS integration TIMEOUT 90)
 endif()
 
 # Latency of the wrappers against raw Fast DDS calls (`mav bench dds`).

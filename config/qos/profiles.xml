@@ -64,6 +64,32 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
+    <!-- video_fec: The same frames as erasure-coded shards (runtime/sharded_pubsub.hpp), one datagram each: best
+         effort (parity repairs losses without a round trip); synchronous, so a frame's shards leave at once, in
+         order, without a second thread's hand-off; deep histories, because a frame's ~60 shards arrive as a burst
+         and a depth-1 reader would overwrite most of them before its listener took them. Data sharing off: the
+         shard type is bounded, and Fast DDS would otherwise hand shards between processes of one machine through
+         shared memory, past the transport (and past the link emulation of a test). -->
+    <data_writer profile_name="video_fec">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="video_fec">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
     <!-- sensor: High-rate sensor streams (IMU 200 Hz, range, raw images on the vehicle, ground truth): the next sample supersedes a lost one; depth 10 absorbs bursts of IMU samples between reader wake-ups. -->
     <data_writer profile_name="sensor">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
@@ -131,41 +157,59 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
-    <!-- command: Commands to the vehicle (trajectory, attitude): reliable, last value kept for a controller that (re)joins late; keep-last-1 so only the newest command is ever retransmitted. -->
+    <!-- command: commands to the vehicle (trajectory 15 Hz from the base station, attitude): reliable,
+         last value kept for a controller that (re)joins late (transient local).
+         - KEEP_LAST 5, not 1: a lost trajectory is repaired after a heartbeat and a round trip
+           (~70-90 ms at 20 ms delay), longer than the 67 ms period, so with depth 1 the next command
+           replaced it first: 81-94 % delivered at 10 % loss. Depth 3: 99.7 % (1 of 301 lost), p99
+           115 ms; depth 5: 100 %, p99 116 ms (30 % loss: 99.3 % either way).
+         - heartbeatPeriod 20 ms, nackResponseDelay 0, heartbeatResponseDelay 0: a trajectory is
+           ~1.3 kB, one datagram, so repairing at once costs little and keeps p99 low.
+         - deadline 200 ms on both ends: the planner refreshes the trajectory at ~15 Hz; a stream
+           silent for 3 periods is a missed deadline Fast DDS counts (the controller's own timeout
+           still decides when to brake). -->
     <data_writer profile_name="command">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <deadline><period><sec>0</sec><nanosec>200000000</nanosec></period></deadline>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>20000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="command">
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>5</depth></historyQos></topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>200000000</nanosec></period></deadline>
       </qos>
+      <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
-    <!-- status: 1 Hz heartbeats: the next one supersedes a lost one. -->
+    <!-- status: 1 Hz component heartbeats (the monitor calls a component STALE after 3 s of silence):
+         reliable keep-last-1, heartbeatPeriod 100 ms, so the newest heartbeat always gets through:
+         best effort (Fast DDS default reader) delivered 80 % at 10 % loss, reliable 100 %. -->
     <data_writer profile_name="status">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
-        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
+      <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>5000000</nanosec></nackResponseDelay></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
     <data_reader profile_name="status">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
       <qos>
-        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
       </qos>
+      <times><heartbeatResponseDelay><sec>0</sec><nanosec>5000000</nanosec></heartbeatResponseDelay></times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 

@@ -40,7 +40,7 @@ using eprosima::fastrtps::rtps::SerializedPayload_t;
   X(mav::core::Header) X(mav::msg::VehicleState) X(mav::msg::GroundTruth) X(mav::msg::CollisionEvent) X(mav::msg::InterventionEvent) X(mav::msg::TopicCount) X(mav::msg::StepAck) \
   X(mav::msg::VoPose) X(mav::msg::DepthMap) X(mav::msg::OccupancyMap) X(mav::msg::ObstacleMap) X(mav::msg::TrajectoryPoint)                \
   X(mav::msg::Trajectory) X(mav::msg::AttitudeCommand) X(mav::msg::WindEstimate) X(mav::msg::Counter)             \
-  X(mav::msg::Heartbeat)
+  X(mav::msg::Heartbeat) X(mav::msg::FrameShard)
 
 namespace {
 

@@ -21,6 +21,7 @@
 #include "mav_perceptionPubSubTypes.h"
 #include "mav_runtime/component.hpp"
 #include "mav_runtime/pubsub.hpp"
+#include "mav_runtime/sharded_pubsub.hpp"
 #include "mav_runtime/validators.hpp"
 #include "mav_statePubSubTypes.h"
 #include "sensor_msgsPubSubTypes.h"
@@ -123,19 +124,22 @@ class VoComponent final : public runtime::Component {
           }
           return std::nullopt;
         });
+    const auto on_jpeg = [this](const sensor_msgs::msg::CompressedImage& m, const runtime::ReceiveInfo&) {
+      msgconv::ImageResult r = msgconv::decode_to_gray(m);
+      if (!r.ok()) {
+        ++decode_failed_;
+        ctx_.log.warn() << "front frame not decoded: " << r.error;
+        return;
+      }
+      offer(msgconv::stamp_ns(m.header().stamp()), std::move(r.image));
+    };
+    const auto check_jpeg = [](const sensor_msgs::msg::CompressedImage& m) { return runtime::check_compressed_image(m); };
     if (options_.input == "compressed") {
       compressed_ = runtime::make_subscriber<sensor_msgs::msg::CompressedImagePubSubType>(
-          p, ctx_.topic(runtime::Stream::kFrontCompressed), "video",
-          [this](const sensor_msgs::msg::CompressedImage& m, const runtime::ReceiveInfo&) {
-            msgconv::ImageResult r = msgconv::decode_to_gray(m);
-            if (!r.ok()) {
-              ++decode_failed_;
-              ctx_.log.warn() << "front frame not decoded: " << r.error;
-              return;
-            }
-            offer(msgconv::stamp_ns(m.header().stamp()), std::move(r.image));
-          },
-          [](const sensor_msgs::msg::CompressedImage& m) { return runtime::check_compressed_image(m); });
+          p, ctx_.topic(runtime::Stream::kFrontCompressed), "video", on_jpeg, check_jpeg);
+    } else if (options_.input == "compressed_fec") {  // across a lossy radio: erasure-coded shards
+      compressed_fec_ = runtime::make_sharded_subscriber<sensor_msgs::msg::CompressedImagePubSubType>(
+          p, ctx_.topic(runtime::Stream::kFrontCompressed), "video_fec", on_jpeg, check_jpeg);
     } else {
       raw_ = runtime::make_subscriber<sensor_msgs::msg::ImagePubSubType>(
           p, ctx_.topic(runtime::Stream::kFrontImage), "sensor",
@@ -157,6 +161,7 @@ class VoComponent final : public runtime::Component {
     cv_.notify_all();
     worker_ = {};
     compressed_.reset();
+    compressed_fec_.reset();
     raw_.reset();
     imu_.reset();
     states_.reset();
@@ -407,6 +412,7 @@ class VoComponent final : public runtime::Component {
   runtime::Subscriber<sensor_msgs::msg::ImuPubSubType> imu_;
   runtime::Subscriber<msg::VehicleStatePubSubType> states_;
   runtime::Subscriber<sensor_msgs::msg::CompressedImagePubSubType> compressed_;
+  runtime::ShardedSubscriber<sensor_msgs::msg::CompressedImagePubSubType> compressed_fec_;
   runtime::Subscriber<sensor_msgs::msg::ImagePubSubType> raw_;
   std::jthread worker_;
 };

@@ -12,7 +12,8 @@ namespace mav::direct_vo {
 struct VoNodeOptions {
   DirectVoOptions vo;
   /// "compressed": the JPEG stream of the wireless video link (the base station's view);
-  /// "raw": the uncompressed image (same host, or a wired link).
+  /// "compressed_fec": the same frames as erasure-coded shards (a lossy radio; the sensors'
+  /// video_fec); "raw": the uncompressed image (same host, or a wired link).
   std::string input = "compressed";
   /// The keyframe's depth map (with its variance: the mapper's three hypotheses) is published at
   /// most this often and on every new keyframe, Hz.

@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "backends.hpp"
+#include "video_publisher.hpp"
 #include "mav_runtime/pubsub.hpp"
 #include "mav_sensors/live_camera.hpp"
 #include "ros_conversions.hpp"
@@ -31,8 +32,7 @@ class CameraBackend final : public runtime::Component {
     image_pub_ = runtime::make_publisher<sensor_msgs::msg::ImagePubSubType>(ctx_.participant, ctx_.topic(Stream::kFrontImage), "sensor");
     info_pub_ = runtime::make_publisher<sensor_msgs::msg::CameraInfoPubSubType>(ctx_.participant, ctx_.topic(Stream::kFrontCameraInfo), "latched");
     if (options_.jpeg_quality > 0) {
-      jpeg_pub_ = runtime::make_publisher<sensor_msgs::msg::CompressedImagePubSubType>(
-          ctx_.participant, ctx_.topic(Stream::kFrontCompressed), "video");
+      jpeg_pub_ = VideoPublisher(ctx_.participant, ctx_.topic(Stream::kFrontCompressed), options_.video_fec, options_.fec);
     }
     worker_ = std::jthread([this](std::stop_token stop) { run(stop); });
   }
@@ -69,7 +69,7 @@ class CameraBackend final : public runtime::Component {
   sensor_msgs::msg::CameraInfo info_;
   runtime::Publisher<sensor_msgs::msg::ImagePubSubType> image_pub_;
   runtime::Publisher<sensor_msgs::msg::CameraInfoPubSubType> info_pub_;
-  runtime::Publisher<sensor_msgs::msg::CompressedImagePubSubType> jpeg_pub_;
+  VideoPublisher jpeg_pub_;
   std::atomic<std::uint64_t>* frames_ = nullptr;
   std::atomic<bool> finished_{false};
   std::jthread worker_;

@@ -9,7 +9,7 @@ SensorsOptions SensorsOptions::from_config(const config::Node& node, const std::
   if (node.is_null()) return o;
   node.reject_unknown_keys(
       {"backend", "dataset", "reader", "player", "stamp", "camera_frame_id", "imu_frame_id", "progress_period_s",
-                          "wait_for_subscribers", "wait_timeout_s", "world", "sim", "jpeg_quality",
+                          "wait_for_subscribers", "wait_timeout_s", "world", "sim", "jpeg_quality", "video_fec", "fec",
                           "down_camera_frame_id", "range_frame_id", "camera"});
   o.backend = node.get_enum("backend", o.backend, {"euroc", "sim", "camera"});
   o.dataset_dir = node.get_string("dataset", "");
@@ -42,6 +42,8 @@ SensorsOptions SensorsOptions::from_config(const config::Node& node, const std::
   if (o.backend == "sim" && o.world_file.empty()) node.fail("world", "the world config file the simulator uses");
   o.sim = SimSensorsOptions::from_config(node.child("sim", false));
   o.jpeg_quality = static_cast<int>(node.get_int("jpeg_quality", o.jpeg_quality, {0, 100}));
+  o.video_fec = node.get_bool("video_fec", o.video_fec);
+  if (node.has("fec")) o.fec = link_fec::FecOptions::from_config(node.child("fec"));
   o.camera = LiveCameraOptions::from_config(node.child("camera", false));
   o.down_camera_frame_id = node.get_string("down_camera_frame_id", o.down_camera_frame_id);
   o.range_frame_id = node.get_string("range_frame_id", o.range_frame_id);

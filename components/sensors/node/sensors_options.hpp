@@ -2,6 +2,8 @@
 // Options of the sensors component (one struct, defaults here, validated on load).
 #include <string>
 
+#include "mav_link_fec/frame_fec.hpp"
+
 #include "mav_config/config.hpp"
 #include "mav_sensors/euroc_dataset.hpp"
 #include "mav_sensors/euroc_player.hpp"
@@ -34,6 +36,8 @@ struct SensorsOptions {
   world::ForestOptions world;
   SimSensorsOptions sim;                  // key `sim:` (cameras, IMU, range)
   int jpeg_quality = 80;                  // front camera also as JPEG for the video link; 0: off
+  bool video_fec = true;                  // the JPEG frames also as erasure-coded shards (video_publisher.hpp)
+  link_fec::FecOptions fec;               // key `fec:` (parity_ratio, shard_payload_bytes, ...)
   std::string down_camera_frame_id = "cam_down";
   std::string range_frame_id = "range";
 

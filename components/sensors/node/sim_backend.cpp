@@ -8,6 +8,7 @@
 #include <mutex>
 
 #include "backends.hpp"
+#include "video_publisher.hpp"
 #include "mav_runtime/pubsub.hpp"
 #include "mav_runtime/validators.hpp"
 #include "mav_simPubSubTypes.h"
@@ -63,8 +64,7 @@ class SimBackend final : public runtime::Component {
     auto& p = ctx_.participant;
     image_pub_ = runtime::make_publisher<sensor_msgs::msg::ImagePubSubType>(p, ctx_.topic(Stream::kFrontImage), "sensor");
     if (options_.jpeg_quality > 0) {
-      jpeg_pub_ = runtime::make_publisher<sensor_msgs::msg::CompressedImagePubSubType>(
-          p, ctx_.topic(Stream::kFrontCompressed), "video");
+      jpeg_pub_ = VideoPublisher(p, ctx_.topic(Stream::kFrontCompressed), options_.video_fec, options_.fec);
     }
     info_pub_ = runtime::make_publisher<sensor_msgs::msg::CameraInfoPubSubType>(p, ctx_.topic(Stream::kFrontCameraInfo), "latched");
     down_pub_ = runtime::make_publisher<sensor_msgs::msg::ImagePubSubType>(p, ctx_.topic(Stream::kDownImage), "sensor");
@@ -141,7 +141,7 @@ class SimBackend final : public runtime::Component {
   std::atomic<std::uint64_t>* frames_ = nullptr;
   std::atomic<std::uint64_t>* down_frames_ = nullptr;
   runtime::Publisher<sensor_msgs::msg::ImagePubSubType> image_pub_, down_pub_, depth_pub_;
-  runtime::Publisher<sensor_msgs::msg::CompressedImagePubSubType> jpeg_pub_;
+  VideoPublisher jpeg_pub_;
   runtime::Publisher<sensor_msgs::msg::CameraInfoPubSubType> info_pub_, down_info_pub_;
   runtime::Publisher<sensor_msgs::msg::ImuPubSubType> imu_pub_;
   runtime::Publisher<sensor_msgs::msg::RangePubSubType> range_pub_;

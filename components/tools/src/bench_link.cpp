@@ -48,6 +48,7 @@
 #include "mav_runtime/participant.hpp"
 #include "mav_runtime/paths.hpp"
 #include "mav_runtime/pubsub.hpp"
+#include "mav_runtime/sharded_pubsub.hpp"
 #include "mav_runtime/topics.hpp"
 #include "mav_statePubSubTypes.h"
 #include "mav_systemPubSubTypes.h"
@@ -60,6 +61,8 @@ namespace {
 
 struct LinkBenchFlags {
   std::string profile = "tuned";             // tuned: the QoS file's stream profiles; default: Fast DDS's
+  std::string video = "";                    // whole | fec; "": fec with tuned, whole with default
+  double parity_ratio = link_fec::FecOptions{}.parity_ratio;  // fec: parity shards per data shard
   std::string qos_file;                      // "" = <source>/config/qos/profiles.xml
   std::string participant_profile = "wireless";  // both runs: datagrams under the radio's MTU
   runtime::LinkEmulationOptions link = [] {
@@ -277,6 +280,7 @@ class StreamTally {
     latency_ms_.push_back(1e-6 * static_cast<double>(info.receive_t_ns - info.source_t_ns));
   }
   const std::string& name() const { return name_; }
+  void set_profile(std::string profile) { profile_ = std::move(profile); }
   /// Samples arriving after this are not counted (the drain time is over).
   void stop_counting() { counting_.store(false); }
 
@@ -467,6 +471,7 @@ int run_link_bench(const LinkBenchFlags& flags) {
     return flags.profile == "default" ? std::string(kDefaultProfile) : std::string(runtime::stream_info(s).qos_profile);
   };
 
+  const std::string video_mode = !flags.video.empty() ? flags.video : flags.profile == "tuned" ? "fec" : "whole";
   const int frame_count = 30;
   std::cerr << "bench link: encoding " << frame_count << " 640x480 JPEG frames (quality " << flags.jpeg_quality
             << ", about " << flags.frame_kb << " kB)..." << std::endl;
@@ -504,19 +509,45 @@ int run_link_bench(const LinkBenchFlags& flags) {
   StreamTally status("status", v2b, profile_of(Stream::kHeartbeat), status_topic);
   StreamTally command("command", b2v, profile_of(Stream::kTrajectory), command_topic);
 
-  auto video_pub = runtime::make_publisher<sensor_msgs::msg::CompressedImagePubSubType>(
-      *vehicle, video_topic, profile_of(Stream::kFrontCompressed));
+  // Whole: one DDS sample per frame (fragmented by Fast DDS); fec: erasure-coded shards.
+  const bool fec = video_mode == "fec";
+  link_fec::FecOptions fec_options;
+  fec_options.parity_ratio = flags.parity_ratio;
+  fec_options.validate();
+  const std::string video_profile =
+      flags.profile == "default" ? std::string(kDefaultProfile) : fec ? std::string("video_fec") : profile_of(Stream::kFrontCompressed);
+  video.set_profile(video_profile + (fec ? " (fec)" : ""));
+  runtime::Publisher<sensor_msgs::msg::CompressedImagePubSubType> video_whole_pub;
+  runtime::ShardedPublisher<sensor_msgs::msg::CompressedImagePubSubType> video_fec_pub;
+  if (fec) {
+    video_fec_pub = runtime::make_sharded_publisher<sensor_msgs::msg::CompressedImagePubSubType>(
+        *vehicle, video_topic, video_profile, fec_options);
+  } else {
+    video_whole_pub = runtime::make_publisher<sensor_msgs::msg::CompressedImagePubSubType>(*vehicle, video_topic, video_profile);
+  }
+  auto video_publish = [&](const sensor_msgs::msg::CompressedImage& m) {
+    return fec ? video_fec_pub.publish(m) : video_whole_pub.publish(m);
+  };
+  auto video_subscribers = [&] { return fec ? video_fec_pub.matched_subscribers() : video_whole_pub.matched_subscribers(); };
   auto state_pub = runtime::make_publisher<msg::VehicleStatePubSubType>(*vehicle, state_topic, profile_of(Stream::kState));
   auto status_pub =
       runtime::make_publisher<msg::HeartbeatPubSubType>(*vehicle, status_topic, profile_of(Stream::kHeartbeat));
   auto command_pub =
       runtime::make_publisher<msg::TrajectoryPubSubType>(*base, command_topic, profile_of(Stream::kTrajectory));
 
-  auto video_sub = runtime::make_subscriber<sensor_msgs::msg::CompressedImagePubSubType>(
-      *base, video_topic, profile_of(Stream::kFrontCompressed),
-      [&](const sensor_msgs::msg::CompressedImage& m, const runtime::ReceiveInfo& info) {
-        video.on_receive(from_stamp(m.header().stamp()), info);
-      });
+  auto on_video = [&](const sensor_msgs::msg::CompressedImage& m, const runtime::ReceiveInfo& info) {
+    video.on_receive(from_stamp(m.header().stamp()), info);
+  };
+  runtime::Subscriber<sensor_msgs::msg::CompressedImagePubSubType> video_whole_sub;
+  runtime::ShardedSubscriber<sensor_msgs::msg::CompressedImagePubSubType> video_fec_sub;
+  if (fec) {
+    video_fec_sub = runtime::make_sharded_subscriber<sensor_msgs::msg::CompressedImagePubSubType>(*base, video_topic,
+                                                                                                 video_profile, on_video);
+  } else {
+    video_whole_sub =
+        runtime::make_subscriber<sensor_msgs::msg::CompressedImagePubSubType>(*base, video_topic, video_profile, on_video);
+  }
+  auto video_publishers = [&] { return fec ? video_fec_sub.matched_publishers() : video_whole_sub.matched_publishers(); };
   auto state_sub = runtime::make_subscriber<msg::VehicleStatePubSubType>(
       *base, state_topic, profile_of(Stream::kState),
       [&](const msg::VehicleState& m, const runtime::ReceiveInfo& info) { state.on_receive(m.header().seq(), info); });
@@ -530,7 +561,16 @@ int run_link_bench(const LinkBenchFlags& flags) {
   std::cerr << "bench link: profile " << flags.profile << ", link " << runtime::to_link_spec(flags.link)
             << ", domain " << domain << ": waiting for discovery across the link..." << std::endl;
   const auto match_timeout = std::chrono::milliseconds(static_cast<long>(1000.0 * flags.match_timeout_s));
-  const bool matched = video_pub.wait_for_subscribers(1, match_timeout) && video_sub.wait_for_publishers(1, match_timeout) &&
+  const auto wait_until = [&](const std::function<bool()>& ok) {
+    const auto deadline = std::chrono::steady_clock::now() + match_timeout;
+    while (!ok()) {
+      if (std::chrono::steady_clock::now() >= deadline) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return true;
+  };
+  const bool matched = wait_until([&] { return video_subscribers() >= 1; }) &&
+                       wait_until([&] { return video_publishers() >= 1; }) &&
                        state_pub.wait_for_subscribers(1, match_timeout) && state_sub.wait_for_publishers(1, match_timeout) &&
                        status_pub.wait_for_subscribers(1, match_timeout) && status_sub.wait_for_publishers(1, match_timeout) &&
                        command_pub.wait_for_subscribers(1, match_timeout) && command_sub.wait_for_publishers(1, match_timeout);
@@ -554,7 +594,7 @@ int run_link_bench(const LinkBenchFlags& flags) {
     m.format("mono8; jpeg compressed ");
     m.data(frames[k % frames.size()]);
     video.before_write(t_ns);
-    video.after_write(t_ns, video_pub.publish(m), sensor_msgs::msg::CompressedImage::getCdrSerializedSize(m));
+    video.after_write(t_ns, video_publish(m), sensor_msgs::msg::CompressedImage::getCdrSerializedSize(m));
   }));
   writers.push_back(periodic_writer(flags.state_hz, start, end, stop, [&](std::uint32_t k) {
     const msg::VehicleState m = make_state(flags.vehicle, k, wall_now_ns());
@@ -599,11 +639,13 @@ int run_link_bench(const LinkBenchFlags& flags) {
 
   // Readers first: after reset() no callback runs into the tallies, then the writers, then the
   // participants (each one's own endpoints must be gone before it is).
-  video_sub.reset();
+  video_whole_sub.reset();
+  video_fec_sub.reset();
   state_sub.reset();
   status_sub.reset();
   command_sub.reset();
-  video_pub = {};
+  video_whole_pub = {};
+  video_fec_pub = {};
   state_pub = {};
   status_pub = {};
   command_pub = {};
@@ -617,6 +659,8 @@ int run_link_bench(const LinkBenchFlags& flags) {
     out["profile"] = flags.profile;
     out["qos_file"] = tuned_file;
     out["participant_profile"] = flags.participant_profile;
+    out["video"] = video_mode;
+    if (video_mode == "fec") out["parity_ratio"] = flags.parity_ratio;
     out["link"] = runtime::to_link_spec(flags.link);
     out["duration_s"] = measured_s;
     out["interrupted"] = interrupted;
@@ -646,8 +690,8 @@ int run_link_bench(const LinkBenchFlags& flags) {
     std::cout << out.dump(2) << std::endl;
     return interrupted ? 130 : 0;
   }
-  std::printf("bench link: profile %s, link %s, %.0f s, JPEG frames %.1f kB mean\n", flags.profile.c_str(),
-              runtime::to_link_spec(flags.link).c_str(), measured_s, frame_bytes_mean / 1000.0);
+  std::printf("bench link: profile %s, video %s, link %s, %.0f s, JPEG frames %.1f kB mean\n", flags.profile.c_str(),
+              video_mode.c_str(), runtime::to_link_spec(flags.link).c_str(), measured_s, frame_bytes_mean / 1000.0);
   std::printf("%-8s %-22s %-16s %6s %6s %8s %8s %8s %8s %8s %9s\n", "stream", "direction", "qos profile", "sent",
               "got", "deliv %", "p50 ms", "p95 ms", "p99 ms", "max ms", "Mbit/s");
   for (const auto& r : rows) {
@@ -675,6 +719,13 @@ void register_link_benchmark(CLI::App& bench) {
       "link", "JPEG video, trajectory commands, state and heartbeats across the emulated vehicle-base station link");
   cmd->add_option("--profile", flags->profile, "tuned: the QoS file's stream profiles; default: Fast DDS's defaults")
       ->check(CLI::IsMember({"tuned", "default"}))
+      ->capture_default_str();
+  cmd->add_option("--video", flags->video,
+                  "whole: one DDS sample per frame; fec: erasure-coded shards of one datagram each (default: fec "
+                  "with tuned, whole with default)")
+      ->check(CLI::IsMember({"whole", "fec"}));
+  cmd->add_option("--parity", flags->parity_ratio, "fec: parity shards per data shard")
+      ->check(CLI::Range(0.0, 4.0))
       ->capture_default_str();
   cmd->add_option("--loss", flags->link.loss_percent, "datagrams lost on the air, percent")
       ->check(CLI::Range(0.0, 100.0))

@@ -144,6 +144,15 @@ FlightFiles write_flight_files(const MissionSpec& m, const std::string& src, con
       else if (name == "sensors") c["config"] = f.sensors;
       else if (name == "planner") c["config"] = f.planner;
       else if (name == "mapper") c["config"] = mapper_file;
+      else if (name == "direct_vo" && !transport.link.empty() && c["config"]) {
+        // Across the emulated radio the frames come as erasure-coded shards (the sensors'
+        // video_fec): a whole 50 kB frame would need every one of its ~38 datagrams.
+        std::filesystem::path from(c["config"].as<std::string>());
+        if (from.is_relative()) from = std::filesystem::path(src) / from;
+        YAML::Node vo = load(from.string());
+        vo["input"] = "compressed_fec";
+        c["config"] = save(vo, out_dir + "/" + c["name"].as<std::string>() + ".yaml", why + ", video over the lossy link");
+      }
       else if (c["config"]) c["config"] = snapshot(src, c["config"].as<std::string>(), out_dir, c["name"].as<std::string>() + ".yaml");
       if (name == "mapper" || name == "planner") {
         YAML::Node args = c["args"];
