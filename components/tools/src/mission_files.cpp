@@ -144,7 +144,15 @@ FlightFiles write_flight_files(const MissionSpec& m, const std::string& src, con
       else if (name == "sensors") c["config"] = f.sensors;
       else if (name == "planner") c["config"] = f.planner;
       else if (name == "mapper") c["config"] = mapper_file;
-      else if (name == "direct_vo" && !transport.link.empty() && c["config"]) {
+      else if (name == "monitor" && !transport.link.empty() && c["config"]) {
+        // On the base station, watching the sensors would pull the raw front camera (37 Mbit/s)
+        // and the IMU across the radio; the heartbeats' counters report their rates anyway.
+        std::filesystem::path from(c["config"].as<std::string>());
+        if (from.is_relative()) from = std::filesystem::path(src) / from;
+        YAML::Node monitor = load(from.string());
+        monitor["watch_sensors"] = false;
+        c["config"] = save(monitor, out_dir + "/" + c["name"].as<std::string>() + ".yaml", why + ", no sensor streams across the lossy link");
+      } else if (name == "direct_vo" && !transport.link.empty() && c["config"]) {
         // Across the emulated radio the frames come as erasure-coded shards (the sensors'
         // video_fec): a whole 50 kB frame would need every one of its ~38 datagrams.
         std::filesystem::path from(c["config"].as<std::string>());
