@@ -120,6 +120,8 @@ bool LinkEmulationTransport::send(eprosima::fastrtps::rtps::SenderResource* low_
       // One datagram per destination, as unicast puts one per destination on the air.
       const LinkDecision d = model_.on_datagram(now_ns, send_buffer_size);
       bump(descriptor_.config.counters.emulated);
+      if (descriptor_.config.counters.bytes != nullptr)
+        descriptor_.config.counters.bytes->fetch_add(send_buffer_size, std::memory_order_relaxed);
       if (d.drop == LinkDrop::kLoss || d.drop == LinkDrop::kOutage) bump(descriptor_.config.counters.lost);
       if (d.drop == LinkDrop::kQueueFull) bump(descriptor_.config.counters.queue_drops);
       if (d.dropped()) continue;

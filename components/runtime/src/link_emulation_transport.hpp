@@ -36,6 +36,7 @@ struct LinkCounters {
   std::atomic<std::uint64_t>* emulated = nullptr;     // datagrams that went through the model
   std::atomic<std::uint64_t>* lost = nullptr;         // ... lost on the air
   std::atomic<std::uint64_t>* queue_drops = nullptr;  // ... tail-dropped at the rate cap
+  std::atomic<std::uint64_t>* bytes = nullptr;        // UDP payload bytes of the datagrams into the link
 };
 
 struct LinkEmulationConfig {

@@ -405,7 +405,7 @@ Participant::Participant(const ParticipantOptions& options, Logger& log, Counter
   if (options.transport == Transport::kLossyUdp) {
     options.link.validate();
     request.counters = {&counters.get("link.emulated"), &counters.get("link.lost"),
-                        &counters.get("link.queue_drops")};
+                        &counters.get("link.queue_drops"), &counters.get("link.bytes")};
   }
   // The lock (lossy-udp, tcp) keeps the probed ports ours until Fast DDS has bound them.
   const std::unique_ptr<PortProbeLock> probe_lock = apply_transport(request, pqos);

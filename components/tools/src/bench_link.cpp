@@ -5,15 +5,17 @@
 // one on host "vehicle" and one on "base_station", talk over lossy-udp with Fast DDS's
 // in-process shortcut off, so every sample crosses the emulated link (link_emulation.hpp).
 //
-//   vehicle -> base_station: video   sensor_msgs/CompressedImage 640x480 JPEG, 15 Hz   ("video")
+//   vehicle -> base_station: video   sensor_msgs/CompressedImage 640x480 JPEG, 15 Hz   ("video"):
+//                                    tuned: erasure-coded shards (sharded_pubsub.hpp, --video fec);
+//                                    default: one DDS sample per frame (--video whole)
 //                            state   mav/VehicleState, 200 Hz (the estimator's rate)    ("state")
 //                            status  mav/Heartbeat with 20 counters, 1 Hz               ("status")
 //   base_station -> vehicle: command mav/Trajectory of 20 points, 15 Hz                 ("command")
 //
 // Per stream: delivered fraction (by header seq, or stamp for the image), latency = receive time
-// - source timestamp (one clock: one process), payload bytes written. The link emulation counts
-// datagrams, not bytes, so the wire is reported in datagrams per direction (sent into the link,
-// lost, tail-dropped at the rate cap's queue).
+// - source timestamp (one clock: one process; a sharded frame: from its first shard's write to the
+// moment it became decodable), payload bytes written. Per direction of the link: datagrams and
+// their UDP payload bytes into it, lost on the air, tail-dropped at the rate cap's queue.
 #include "bench_link.hpp"
 
 #include <CLI/CLI.hpp>
@@ -324,20 +326,24 @@ class StreamTally {
 /// Datagrams one participant's link emulation handled (its direction of the link).
 struct LinkDirection {
   std::string name;
-  std::uint64_t datagrams = 0, lost = 0, queue_drops = 0;
+  std::uint64_t datagrams = 0, lost = 0, queue_drops = 0, bytes = 0;
 };
 
 struct LinkCounterRefs {
   std::atomic<std::uint64_t>* emulated;
   std::atomic<std::uint64_t>* lost;
   std::atomic<std::uint64_t>* queue_drops;
+  std::atomic<std::uint64_t>* bytes;
   explicit LinkCounterRefs(runtime::Counters& c)
-      : emulated(&c.get("link.emulated")), lost(&c.get("link.lost")), queue_drops(&c.get("link.queue_drops")) {}
-  LinkDirection read(const std::string& name) const { return {name, emulated->load(), lost->load(), queue_drops->load()}; }
+      : emulated(&c.get("link.emulated")), lost(&c.get("link.lost")), queue_drops(&c.get("link.queue_drops")),
+        bytes(&c.get("link.bytes")) {}
+  LinkDirection read(const std::string& name) const {
+    return {name, emulated->load(), lost->load(), queue_drops->load(), bytes->load()};
+  }
 };
 
 LinkDirection minus(const LinkDirection& a, const LinkDirection& b) {
-  return {a.name, a.datagrams - b.datagrams, a.lost - b.lost, a.queue_drops - b.queue_drops};
+  return {a.name, a.datagrams - b.datagrams, a.lost - b.lost, a.queue_drops - b.queue_drops, a.bytes - b.bytes};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -684,9 +690,9 @@ int run_link_bench(const LinkBenchFlags& flags) {
     out["link_datagrams"] = nlohmann::ordered_json::array();
     for (const auto& d : {v_link, b_link}) {
       out["link_datagrams"].push_back(
-          {{"direction", d.name}, {"datagrams", d.datagrams}, {"lost", d.lost}, {"queue_drops", d.queue_drops}});
+          {{"direction", d.name}, {"datagrams", d.datagrams}, {"lost", d.lost}, {"queue_drops", d.queue_drops},
+           {"bytes_on_wire", d.bytes}, {"mbit_per_s_on_wire", 8e-6 * static_cast<double>(d.bytes) / measured_s}});
     }
-    out["bytes_on_wire"] = nullptr;  // the link emulation counts datagrams only
     std::cout << out.dump(2) << std::endl;
     return interrupted ? 130 : 0;
   }
@@ -702,12 +708,13 @@ int run_link_bench(const LinkBenchFlags& flags) {
                 8e-6 * static_cast<double>(r.payload_bytes) / measured_s);
   }
   for (const auto& d : {v_link, b_link}) {
-    std::printf("link %-22s %8llu datagrams into the link, %llu lost on the air, %llu dropped at the rate cap's queue\n",
-                d.name.c_str(), static_cast<unsigned long long>(d.datagrams), static_cast<unsigned long long>(d.lost),
-                static_cast<unsigned long long>(d.queue_drops));
+    std::printf("link %-22s %8llu datagrams (%.2f Mbit/s of UDP payload) into the link, %llu lost on the air, %llu "
+                "dropped at the rate cap's queue\n",
+                d.name.c_str(), static_cast<unsigned long long>(d.datagrams), 8e-6 * static_cast<double>(d.bytes) / measured_s,
+                static_cast<unsigned long long>(d.lost), static_cast<unsigned long long>(d.queue_drops));
   }
-  std::printf("Mbit/s = sample payload (CDR) written; bytes on the wire are not counted by the link emulation "
-              "(datagrams are)\n");
+  std::printf("Mbit/s per stream = sample payload (CDR) written; on the link: every datagram's UDP payload (RTPS "
+              "headers, fragments, parity, repairs, acknowledgements, discovery)\n");
   return interrupted ? 130 : 0;
 }
 
