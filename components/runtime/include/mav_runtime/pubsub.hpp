@@ -17,6 +17,21 @@
 
 namespace mav::runtime {
 
+namespace detail {
+
+/// Polls `matched()` every 10 ms until it reaches `count`; false on timeout.
+template <class Matched>
+bool wait_for_matches(const Matched& matched, std::size_t count, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (matched() < count) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+}  // namespace detail
+
 template <class PubSubT>
 class Publisher {
  public:
@@ -30,12 +45,7 @@ class Publisher {
   std::size_t matched_subscribers() const { return core_ ? core_->matched_readers() : 0; }
   /// Waits until at least `count` readers matched; false on timeout.
   bool wait_for_subscribers(std::size_t count, std::chrono::milliseconds timeout) const {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (matched_subscribers() < count) {
-      if (std::chrono::steady_clock::now() >= deadline) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return true;
+    return detail::wait_for_matches([this] { return matched_subscribers(); }, count, timeout);
   }
   const std::string& topic() const { return core_->topic(); }
   explicit operator bool() const { return static_cast<bool>(core_); }
@@ -56,12 +66,7 @@ class Subscriber {
 
   std::size_t matched_publishers() const { return core_ ? core_->matched_writers() : 0; }
   bool wait_for_publishers(std::size_t count, std::chrono::milliseconds timeout) const {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (matched_publishers() < count) {
-      if (std::chrono::steady_clock::now() >= deadline) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return true;
+    return detail::wait_for_matches([this] { return matched_publishers(); }, count, timeout);
   }
   /// Samples delivered to the callback / dropped by the validator.
   std::uint64_t received() const { return core_ ? core_->received() : 0; }

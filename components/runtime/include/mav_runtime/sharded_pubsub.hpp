@@ -90,12 +90,7 @@ class ShardedPublisher {
   }
   std::size_t matched_subscribers() const { return writer_ ? writer_->matched_readers() : 0; }
   bool wait_for_subscribers(std::size_t count, std::chrono::milliseconds timeout) const {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (matched_subscribers() < count) {
-      if (std::chrono::steady_clock::now() >= deadline) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return true;
+    return detail::wait_for_matches([this] { return matched_subscribers(); }, count, timeout);
   }
   explicit operator bool() const { return static_cast<bool>(writer_); }
 
@@ -110,12 +105,7 @@ class ShardedSubscriber {
   explicit ShardedSubscriber(std::shared_ptr<detail::ShardReader> reader) : reader_(std::move(reader)) {}
   std::size_t matched_publishers() const { return reader_ ? reader_->matched_writers() : 0; }
   bool wait_for_publishers(std::size_t count, std::chrono::milliseconds timeout) const {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (matched_publishers() < count) {
-      if (std::chrono::steady_clock::now() >= deadline) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return true;
+    return detail::wait_for_matches([this] { return matched_publishers(); }, count, timeout);
   }
   void reset() {
     if (reader_) reader_->reset();
