@@ -136,8 +136,16 @@ class ControllerComponent final : public runtime::Component {
     states_ = runtime::make_subscriber<msg::VehicleStatePubSubType>(
         ctx_.participant, ctx_.topic(runtime::Stream::kState), "state",
         [this](const msg::VehicleState& m, const runtime::ReceiveInfo&) {
-          std::lock_guard<std::mutex> lock(mutex_);
-          if (controller_->on_state(from_msg(m)) != StateUpdateStatus::kOk) ++rejected_states_;
+          bool revise = false;
+          {
+            std::lock_guard<std::mutex> lock(mutex_);
+            if (controller_->on_state(from_msg(m)) != StateUpdateStatus::kOk) ++rejected_states_;
+            revise = revision_wanted() && controller_->revision_due();
+          }
+          // A trajectory that came in the same simulated instant as the last command (the sim
+          // clock moves in 5 ms steps) could not be flown then; the next state comes after the
+          // clock moved on (~10 % of the plans waited a whole grid step without this).
+          if (revise) revision(ctx_.clock.now_ns());
         },
         [this](const msg::VehicleState& m) -> std::optional<std::string> {
           if (m.vehicle_id() != ctx_.vehicle_id) return "state of vehicle '" + m.vehicle_id() + "'";
@@ -161,7 +169,7 @@ class ControllerComponent final : public runtime::Component {
             }
           }
           // Realtime: fly it now rather than at the next grid step (lockstep: at the tick).
-          if (accepted && !ctx_.lockstep && options_.controller.revise_on_trajectory) revision(ctx_.clock.now_ns());
+          if (accepted && revision_wanted()) revision(ctx_.clock.now_ns());
         },
         [this](const msg::Trajectory& m) -> std::optional<std::string> {
           if (m.vehicle_id() != ctx_.vehicle_id) return "trajectory of vehicle '" + m.vehicle_id() + "'";
@@ -230,6 +238,9 @@ class ControllerComponent final : public runtime::Component {
       log_.reset();
     }
   }
+
+  /// Realtime revisions: from the callbacks (lockstep revises at its ticks).
+  bool revision_wanted() const { return !ctx_.lockstep && options_.controller.revise_on_trajectory; }
 
   /// A new trajectory between two grid steps, flown at once (Controller::revise).
   void revision(std::int64_t now) {

@@ -125,6 +125,8 @@ class Controller {
   /// interval, without a fresh trajectory and state, or before the first command.
   ControlOutput revise(std::int64_t t_ns);
 
+  /// A trajectory was accepted since the last step or revision (revise() would fly it).
+  bool revision_due() const { return trajectory_since_command_; }
   ControllerMode mode() const { return mode_; }
   const LqrDesign& lqr() const { return lqr_; }
   const LinearModel& model() const { return model_; }
