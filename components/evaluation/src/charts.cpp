@@ -137,7 +137,12 @@ cv::Mat draw_bar_chart(const BarChart& chart, cv::Size size_px) {
       }
     }
     for (const ReferenceLine& r : chart.references) top = std::max(top, r.value);
-    top = top > 0.0 ? top * 1.15 : 1.0;
+    // A lower bound's arrow and ">=" label stand above its bar; keep them clear of the legend.
+    bool any_lower_bound = false;
+    for (const BarSeries& s : chart.series) {
+      for (const bool b : s.lower_bounds) any_lower_bound = any_lower_bound || b;
+    }
+    top = top > 0.0 ? top * (any_lower_bound ? 1.6 : 1.15) : 1.0;
   }
   const Frame f{cv::Rect(80, 40, size_px.width - 100, size_px.height - 100), 0.0, 1.0, 0.0, top};
   draw_y_axis(image, f, chart.y_label);
