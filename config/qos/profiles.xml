@@ -3,7 +3,9 @@
   Fast DDS 2.9 QoS profiles of the mav system. Code asks for a profile by name:
   participants "wired" / "wireless", and one data_writer + data_reader profile per kind of stream
   (see runtime/src/topics.cpp for which stream uses which). docs/architecture.md explains them.
-  Tuning for the lossy link is measured in the lossy-video-link work; these are working defaults.
+  video_fec, command and status are tuned for the vehicle - base station radio with `mav bench link`
+  (each profile says which measurement decided what; docs/results.md, "The radio link", has the
+  table for 0-30 % loss).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

@@ -48,6 +48,16 @@ TEST(CliErrors, MalformedQosXmlNamesTheLine) {
   expect_one_line_error(run_command(bin_dir() + "/mav_monitor --qos " + xml), {xml, "line", "well-formed XML"});
 }
 
+TEST(CliErrors, AProfileFastDdsRejectsIsReportedWithItsMessageAndTheFile) {
+  // Well-formed XML that Fast DDS's own parser refuses (a reliability kind it does not know).
+  const auto xml = write_file("rejected_qos.xml",
+                              "<?xml version=\"1.0\"?>\n<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\">\n"
+                              "  <profiles>\n    <data_writer profile_name=\"video\"><qos><reliability><kind>SOMETIMES</kind>"
+                              "</reliability></qos></data_writer>\n  </profiles>\n</dds>\n");
+  expect_one_line_error(run_command(bin_dir() + "/mav_monitor --qos " + xml),
+                        {xml, "a valid Fast DDS profiles document", "kind"});
+}
+
 TEST(CliErrors, UnknownParticipantProfile) {
   expect_one_line_error(run_command(bin_dir() + "/mav_monitor --participant-profile carrier_pigeon"),
                         {"profiles.xml", "participant profile_name", "wired", "'carrier_pigeon'"});
