@@ -33,7 +33,11 @@
       </rtps>
     </participant>
 
-    <!-- Across the wireless link: UDPv4 with small datagrams only. -->
+    <!-- Across the wireless link: UDPv4 with small datagrams only, and the asynchronous writers (the video's
+         shards) paced to 9.4 Mbit/s of the radio's 10 (bytesPerPeriod 11750 every 10 ms), so the state, commands
+         and acknowledgements never wait behind a whole frame's 64 kB burst in the radio's queue. Measured with
+         `mav bench link` at 10 % loss: state p50 / p95 53 / 79 ms without it, 33 / 42 ms with it; video 98 %,
+         p95 89 ms; at 8.5 Mbit/s the pacing was below the shards' own rate (video p50 296 ms, 92 %). -->
     <participant profile_name="wireless">
       <rtps>
         <builtin>
@@ -42,6 +46,7 @@
             <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
           </discovery_config>
         </builtin>
+        <throughputController><bytesPerPeriod>11750</bytesPerPeriod><periodMillisecs>10</periodMillisecs></throughputController>
         <userTransports><transport_id>wireless_udp</transport_id></userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
@@ -67,8 +72,8 @@
     </data_reader>
 
     <!-- video_fec: The same frames as erasure-coded shards (runtime/sharded_pubsub.hpp), one datagram each: best
-         effort (parity repairs losses without a round trip); synchronous, so a frame's shards leave at once, in
-         order, without a second thread's hand-off; deep histories, because a frame's ~60 shards arrive as a burst
+         effort (parity repairs losses without a round trip); asynchronous, so the wireless participant's
+         throughput controller paces them to the radio and the camera thread never waits on the link; deep histories, because a frame's ~60 shards arrive as a burst
          and a depth-1 reader would overwrite most of them before its listener took them. Data sharing off: the
          shard type is bounded, and Fast DDS would otherwise hand shards between processes of one machine through
          shared memory, past the transport (and past the link emulation of a test). -->
@@ -77,7 +82,7 @@
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
