@@ -194,6 +194,12 @@ class ControllerComponent final : public runtime::Component {
     loop_ = {};
     states_.reset();
     trajectories_.reset();
+    if (pending_row_) {  // the last interval, as far as it was flown
+      std::lock_guard<std::mutex> lock(mutex_);
+      pending_row_->u = controller_->credited_input();
+      write_row(*pending_row_);
+      pending_row_.reset();
+    }
   }
 
   runtime::Health health() const override {
@@ -224,8 +230,10 @@ class ControllerComponent final : public runtime::Component {
     std::lock_guard<std::mutex> sending(send_mutex_);  // commands leave in the order computed
     ControlOutput out;
     std::int64_t perception_t_ns = 0;
+    InputVector credited = InputVector::Zero();
     {
       std::lock_guard<std::mutex> lock(mutex_);
+      credited = controller_->credited_input();  // the interval that ends now, revisions included
       out = controller_->step(now);
       if (out.mode == ControllerMode::kTracking) perception_t_ns = accepted_perception_t_ns_;
     }
@@ -233,7 +241,18 @@ class ControllerComponent final : public runtime::Component {
     ++steps_;
     send(out, perception_t_ns);
     wind_pub_.publish(to_msg(out.wind, now, ctx_.vehicle_id, seq_ - 1));
-    if (log_ && out.mode != ControllerMode::kNoState && !log_->append({now, out.x, out.u_world})) {
+    // A row is written when its interval is over, with the input the model is credited with for
+    // it (a revision changed what was flown after the row's step).
+    if (pending_row_) {
+      pending_row_->u = credited;
+      write_row(*pending_row_);
+    }
+    pending_row_.reset();
+    if (log_ && out.mode != ControllerMode::kNoState) pending_row_ = FlightSample{now, out.x, out.u_world};
+  }
+
+  void write_row(const FlightSample& row) {
+    if (log_ && !log_->append(row)) {
       ctx_.log.error() << "flight log " << log_->path() << ": write failed, logging stopped";
       log_.reset();
     }
@@ -288,6 +307,7 @@ class ControllerComponent final : public runtime::Component {
   std::atomic<std::uint64_t>& steps_;
   std::atomic<std::uint64_t>& revisions_;
   std::unique_ptr<FlightLogWriter> log_;
+  std::optional<FlightSample> pending_row_;  // the last step's row, until its interval is over
   std::uint32_t seq_ = 0;
   std::int64_t next_ns_ = -1;  // the next step on the model's grid (control thread or lockstep tick)
   ControllerMode previous_mode_ = ControllerMode::kNoState;

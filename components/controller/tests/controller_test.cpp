@@ -334,6 +334,9 @@ TEST(Controller, ReviseFliesANewTrajectoryAtOnceAndOnlyWithinTheGridInterval) {
   // The tilt towards it is rate limited over the 20 ms since the grid command, not a full step.
   EXPECT_LE(std::abs(now.u_world(kRollW) - grid.u_world(kRollW)), options().max_tilt_rate_radps * 0.020 + 1e-12);
   EXPECT_FALSE(c.revise(p.t_ns + 30'000'000).step_accepted);  // one revision per trajectory
+  // The model is credited with 20 ms of the grid command and 30 ms of the revision's.
+  const InputVector credited = 0.4 * grid.u_world + 0.6 * now.u_world;
+  EXPECT_LT((c.credited_input() - credited).norm(), 1e-12);
 
   // A trajectory at or after the interval's end waits for the grid step.
   ASSERT_TRUE(c.on_trajectory(straight(p.t_ns + 30'000'000, 30.0, 2.0)).ok());

@@ -125,6 +125,10 @@ class Controller {
   /// interval, without a fresh trajectory and state, or before the first command.
   ControlOutput revise(std::int64_t t_ns);
 
+  /// The input the model is credited with for the grid interval that began at the last step:
+  /// that step's u, or with revisions the time-weighted mean of the commands flown in it
+  /// (what a flight log for the identification must record for the interval).
+  const InputVector& credited_input() const { return prev_u_; }
   /// A trajectory was accepted since the last step or revision (revise() would fly it).
   bool revision_due() const { return trajectory_since_command_; }
   ControllerMode mode() const { return mode_; }
