@@ -79,9 +79,12 @@ class ShardedPublisher {
   ShardedPublisher() = default;
   explicit ShardedPublisher(std::shared_ptr<detail::ShardWriter> writer) : writer_(std::move(writer)) {}
 
-  /// False when the sample did not serialize or DDS refused a shard.
+  /// False when the sample did not serialize or DDS refused a shard. With no subscriber matched
+  /// nothing is serialized or encoded (the sensors offer the shards on every flight; only a
+  /// base station across a radio reads them).
   bool publish(const Message& message) {
     if (!writer_) return false;
+    if (writer_->matched_readers() == 0) return true;
     PubSubT type;
     auto* data = const_cast<Message*>(&message);  // TopicDataType's interface is not const; it only reads
     eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(data)());
