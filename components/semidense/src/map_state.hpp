@@ -32,6 +32,21 @@ struct PropagatedPoint {
   std::int16_t validity;
 };
 
+/// What observe_frame() did over one range of candidates (ranges may run on several threads).
+struct ObserveChunk {
+  ObserveStats stats;
+  double age_frames_sum = 0.0, age_s_sum = 0.0;
+  std::size_t age_count = 0;
+  std::int64_t valid_delta = 0;  ///< estimates created minus removed
+  std::vector<float> fs, ssd;    ///< line samples and SSDs (scratch, kept between frames)
+  void reset() {
+    stats = {};
+    age_frames_sum = age_s_sum = 0.0;
+    age_count = 0;
+    valid_delta = 0;
+  }
+};
+
 struct MapState {
   Intrinsics cam;
   DepthMapOptions opt;
@@ -56,8 +71,9 @@ struct MapState {
   std::uint32_t anchor_id = 0;  ///< first frame observed against the current keyframe, 0 = none yet
 
   // Scratch reused by every call (no per-pixel allocation).
-  std::vector<float> scratch_samples, scratch_ssd;
+  std::vector<ObserveChunk> observe_chunks;  ///< observe(): per candidate range
   std::vector<int> candidates_scratch, far_edge_scratch;
+  std::vector<std::vector<int>> band_remove, band_far_edge;  ///< regularize(): per row band
   std::vector<float> pad_d, pad_v, pad_iv;
   std::vector<PropagatedPoint> propagated_scratch;  ///< propagate(): pass 1 output
   cv::Mat propagation_zbuf;  ///< propagate(): nearest inverse depth over the footprints  ///< regularize(): NaN-padded copies of the planes

@@ -22,6 +22,12 @@
 
 namespace mav::semidense::detail {
 
+namespace {
+/// Row bands of the smoothing pass on OpenCV's pool, and the fewest rows worth a band.
+constexpr int kRegularizeBands = 8;
+constexpr int kMinRowsPerBand = 16;
+}  // namespace
+
 std::size_t regularize_map(MapState& s) {
   const int w = s.inv_depth.cols, h = s.inv_depth.rows;
   const int W = w + 2;  // padded row length
@@ -57,36 +63,67 @@ std::size_t regularize_map(MapState& s) {
   const float* PIV = s.pad_iv.data();
   const std::ptrdiff_t offs[9] = {-W - 1, -W, -W + 1, -1, 0, 1, W - 1, W, W + 1};
 
-  for (int r = 0; r < h; ++r) {
-    const std::size_t centre_row = static_cast<std::size_t>(r + 1) * W + 1;
-    float* out = s.inv_depth.ptr<float>(r);  // written in place: reads use the padded copy
-    for (int c = 0; c < w; ++c) {
-      const std::size_t pc = centre_row + c;
-      const float d = PD[pc];
-      if (d != d) continue;
-      const float var = PV[pc];
-      float sum_w = 0.0f, sum_wd = 0.0f;
-      int n_valid = 0, n_compat = 0;
-      bool nearer = false;
-      for (const std::ptrdiff_t off : offs) {  // unrolled; no bounds tests thanks to the padding
-        const float dn = PD[pc + off], ivn = PIV[pc + off];
-        const float diff = dn - d;
-        const bool ok = diff * diff <= k2 * (PV[pc + off] + var);  // false when dn is NaN
-        const bool valid = ivn > 0.0f;
-        n_valid += valid;
-        n_compat += ok;
-        sum_w += ok ? ivn : 0.0f;
-        sum_wd += ok ? ivn * dn : 0.0f;
-        nearer |= valid & !ok & (dn > jump * d);
+  // Rows [r_begin, r_end) into their own lists: each pixel is written from the padded copy
+  // only, so row bands can run on several threads; the lists are joined in row order, which
+  // makes the result the same bit for bit as one pass.
+  const auto smooth_rows = [&](int r_begin, int r_end, std::vector<int>& remove_out, std::vector<int>& far_out) {
+    for (int r = r_begin; r < r_end; ++r) {
+      const std::size_t centre_row = static_cast<std::size_t>(r + 1) * W + 1;
+      float* out = s.inv_depth.ptr<float>(r);  // written in place: reads use the padded copy
+      for (int c = 0; c < w; ++c) {
+        const std::size_t pc = centre_row + c;
+        const float d = PD[pc];
+        if (d != d) continue;
+        const float var = PV[pc];
+        float sum_w = 0.0f, sum_wd = 0.0f;
+        int n_valid = 0, n_compat = 0;
+        bool nearer = false;
+        for (const std::ptrdiff_t off : offs) {  // unrolled; no bounds tests thanks to the padding
+          const float dn = PD[pc + off], ivn = PIV[pc + off];
+          const float diff = dn - d;
+          const bool ok = diff * diff <= k2 * (PV[pc + off] + var);  // false when dn is NaN
+          const bool valid = ivn > 0.0f;
+          n_valid += valid;
+          n_compat += ok;
+          sum_w += ok ? ivn : 0.0f;
+          sum_wd += ok ? ivn * dn : 0.0f;
+          nearer |= valid & !ok & (dn > jump * d);
+        }
+        --n_valid, --n_compat;  // the pixel itself was counted (valid, compatible with itself)
+        const int i = r * w + c;
+        if (n_valid < min_valid || (n_valid >= 4 && n_compat < min_compat)) {
+          remove_out.push_back(i);
+          continue;
+        }
+        if (nearer) far_out.push_back(i);
+        if (sum_w > 0.0f && std::isfinite(sum_w)) out[c] = sum_wd / sum_w;
       }
-      --n_valid, --n_compat;  // the pixel itself was counted (valid, compatible with itself)
-      const int i = r * w + c;
-      if (n_valid < min_valid || (n_valid >= 4 && n_compat < min_compat)) {
-        to_remove.push_back(i);
-        continue;
-      }
-      if (nearer) far_edge.push_back(i);
-      if (sum_w > 0.0f && std::isfinite(sum_w)) out[c] = sum_wd / sum_w;
+    }
+  };
+  const int n_bands = h >= 2 * kMinRowsPerBand ? std::min(kRegularizeBands, h / kMinRowsPerBand) : 1;
+  if (n_bands == 1) {
+    smooth_rows(0, h, to_remove, far_edge);
+  } else {
+    s.band_remove.resize(static_cast<std::size_t>(n_bands));
+    s.band_far_edge.resize(static_cast<std::size_t>(n_bands));
+    const auto band_begin = [&](int b) { return h * b / n_bands; };
+    cv::parallel_for_(
+        cv::Range(0, n_bands),
+        [&](const cv::Range& range) {
+          for (int b = range.start; b < range.end; ++b) {
+            auto& rm = s.band_remove[static_cast<std::size_t>(b)];
+            auto& fe = s.band_far_edge[static_cast<std::size_t>(b)];
+            rm.clear();
+            fe.clear();
+            smooth_rows(band_begin(b), band_begin(b + 1), rm, fe);
+          }
+        },
+        static_cast<double>(n_bands));
+    for (int b = 0; b < n_bands; ++b) {
+      const auto& rm = s.band_remove[static_cast<std::size_t>(b)];
+      const auto& fe = s.band_far_edge[static_cast<std::size_t>(b)];
+      to_remove.insert(to_remove.end(), rm.begin(), rm.end());
+      far_edge.insert(far_edge.end(), fe.begin(), fe.end());
     }
   }
   // Foreground fattening: around each far-side contour pixel, nearer pixels within the radius

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstring>
 
 #include "forest_sequence.hpp"
 
@@ -46,4 +47,32 @@ TEST(Forest, HeldKeyframe320TruePoses) {
   EXPECT_LT(r.bins.median_rel_10, 0.03);
   EXPECT_LT(r.bins.rmse_1_5, 0.5);
   EXPECT_LT(r.bins.rmse_5_10, 1.0);
+}
+
+TEST(Forest, CandidateRangesOnThePoolGiveTheMapOfOnePass) {
+  // Without a creation budget observe() splits the candidates into ranges run on OpenCV's pool
+  // (and regularize() its rows into bands); a budget too large to run out forces one range in
+  // order. The maps must agree bit for bit: each candidate touches only its own pixel.
+  st::ForestRun run;
+  run.width = 640, run.height = 480, run.f_px = 400.0;
+  run.duration_s = 1.0;
+  run.keyframe_every = 5;
+  const st::ForestFrames frames = st::render_forest(run);
+  st::ForestRun one_pass = run;
+  one_pass.options.max_creation_searches_per_frame = 100000000;
+  const st::ForestResult pooled = st::run_map(run, frames);
+  const st::ForestResult serial = st::run_map(one_pass, frames);
+  const auto same_bits = [](const cv::Mat& a, const cv::Mat& b) {
+    return a.size() == b.size() && a.type() == b.type() && std::memcmp(a.data, b.data, a.total() * a.elemSize()) == 0;
+  };
+  EXPECT_TRUE(same_bits(pooled.inv_depth, serial.inv_depth));
+  EXPECT_TRUE(same_bits(pooled.inv_depth_var, serial.inv_depth_var));
+  EXPECT_TRUE(same_bits(pooled.validity, serial.validity));
+  EXPECT_EQ(pooled.last.tried, serial.last.tried);
+  EXPECT_EQ(pooled.last.fused, serial.last.fused);
+  EXPECT_EQ(pooled.last.new_hypotheses, serial.last.new_hypotheses);
+  EXPECT_EQ(pooled.last.dropped, serial.last.dropped);
+  EXPECT_EQ(pooled.last.valid_after, serial.last.valid_after);
+  EXPECT_EQ(pooled.last.max_reference_age_frames, serial.last.max_reference_age_frames);
+  EXPECT_GT(pooled.last.valid_after, 10000u);  // a real map, not two empty ones
 }

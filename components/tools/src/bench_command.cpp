@@ -82,7 +82,8 @@ struct RenderBenchFlags {
 int run_render_bench(const RenderBenchFlags& flags) {
   std::cerr << "bench render: " << flags.options.frames << " frames of " << flags.options.camera.width_px << "x"
             << flags.options.camera.height_px << " in the " << flags.options.preset
-            << "-density forest on one thread..." << std::endl;
+            << "-density forest on " << (flags.options.render.multithreaded ? "every core" : "one thread") << "..."
+            << std::endl;
   const world::RenderBenchResult r = world::bench_render(flags.options);
   if (flags.json) {
     nlohmann::ordered_json out = {{"frames", r.frames},           {"width", r.width},
@@ -93,9 +94,9 @@ int run_render_bench(const RenderBenchFlags& flags) {
     std::cout << out.dump(2) << std::endl;
     return 0;
   }
-  std::printf("render %dx%d, %s forest (%zu trees, %.0f visible per frame): %.2f ms/frame (min %.2f, max %.2f) = %.1f frames/s on one core, depth included\n",
+  std::printf("render %dx%d, %s forest (%zu trees, %.0f visible per frame): %.2f ms/frame (min %.2f, max %.2f) = %.1f frames/s on %s, depth included\n",
               r.width, r.height, flags.options.preset.c_str(), r.trees, r.visible_trees_mean, r.ms_per_frame,
-              r.ms_min_frame, r.ms_max_frame, r.fps);
+              r.ms_min_frame, r.ms_max_frame, r.fps, flags.options.render.multithreaded ? "every core" : "one core");
   return 0;
 }
 
@@ -157,6 +158,8 @@ void register_bench_command(CLI::App& app) {
       ->capture_default_str();
   r->add_option("--width", render->options.camera.width_px, "pixels")->capture_default_str();
   r->add_option("--height", render->options.camera.height_px, "pixels")->capture_default_str();
+  r->add_flag("--multithreaded", render->options.render.multithreaded,
+              "shade the rows on every core, as the sensors component does (default: one core)");
   r->add_flag("--json", render->json, "machine-readable output");
   r->final_callback([render] {
     // Keep the principal point centred when the size changes.

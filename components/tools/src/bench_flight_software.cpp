@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <string>
 
 #include "bench_command.hpp"
 #include "mav_controller/step_benchmark.hpp"
@@ -18,6 +20,9 @@ namespace {
 
 struct VoBenchFlags {
   direct_vo::sim::VoBenchOptions options;
+  /// OpenCV's pool for the depth map's candidate ranges and row bands: 1 = one thread (the
+  /// per-core cost), 0 = every core (what the direct_vo component runs with).
+  int threads = 1;
   bool json = false;
 };
 
@@ -35,10 +40,14 @@ nlohmann::ordered_json resolution_json(const direct_vo::sim::VoBenchResolution& 
 }
 
 int run_vo_bench(const VoBenchFlags& flags) {
-  std::cerr << "rendering " << flags.options.frames << " frames per resolution, then timing the VO...\n";
+  cv::setNumThreads(flags.threads == 0 ? -1 : flags.threads);  // -1: OpenCV's default, every core
+  const std::string threads = flags.threads == 0 ? "every core" : flags.threads == 1 ? "one thread" : std::to_string(flags.threads) + " threads";
+  std::cerr << "rendering " << flags.options.frames << " frames per resolution, then timing the VO on " << threads
+            << "...\n";
   const direct_vo::sim::VoBenchResult r = direct_vo::sim::run_vo_benchmark(flags.options);
   if (flags.json) {
     std::cout << nlohmann::ordered_json{{"frames", flags.options.frames},
+                                        {"threads", flags.threads},
                                         {"r640x480", resolution_json(r.r640)},
                                         {"r320x240", resolution_json(r.r320)}}
                      .dump(2)
@@ -47,9 +56,9 @@ int run_vo_bench(const VoBenchFlags& flags) {
   }
   for (const auto* res : {&r.r640, &r.r320}) {
     std::printf(
-        "direct VO per frame at %dx%d, one thread: median %.2f ms (%.1f frames/s), p95 %.2f ms  "
+        "direct VO per frame at %dx%d, %s: median %.2f ms (%.1f frames/s), p95 %.2f ms  "
         "[undistort+pyramid %.2f, tracking %.2f, depth update %.2f, regularisation %.2f, hypotheses %.2f ms]\n",
-        res->width, res->height, res->median_ms, res->fps_at_median, res->p95_ms, res->preprocess_ms,
+        res->width, res->height, threads.c_str(), res->median_ms, res->fps_at_median, res->p95_ms, res->preprocess_ms,
         res->tracking_ms, res->mapping_ms, res->regularize_ms, res->hypotheses_ms);
   }
   return 0;
@@ -90,6 +99,9 @@ void register_flight_software_benchmarks(CLI::App& bench) {
   CLI::App* v = bench.add_subcommand(
       "vo", "direct VO per frame (tracking, depth update, regularisation, three hypotheses) at 640x480 and 320x240");
   v->add_option("--frames", vo->options.frames, "frames per resolution")->check(CLI::Range(5, 10000))->capture_default_str();
+  v->add_option("--threads", vo->threads, "threads of the depth map's parallel stages: 1 = one core, 0 = every core")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
   v->add_flag("--json", vo->json, "machine-readable output");
   v->final_callback([vo] { throw CLI::RuntimeError(run_vo_bench(*vo)); });
 

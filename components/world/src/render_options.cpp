@@ -46,7 +46,7 @@ RenderOptions RenderOptions::from_config(const config::Node& node) {
   node.reject_unknown_keys({"sun_azimuth_rad", "sun_elevation_rad", "ambient", "bark_albedo", "ground_albedo",
                             "texture_contrast", "sky_horizon_intensity", "sky_zenith_intensity", "fog_distance_m",
                             "max_range_m", "near_m", "exposure_gain", "noise_sigma", "noise_seed", "blur_sigma_px",
-                            "output_obstacle_ids"});
+                            "output_obstacle_ids", "multithreaded"});
   o.sun_azimuth_rad = node.get_double("sun_azimuth_rad", o.sun_azimuth_rad);
   o.sun_elevation_rad = node.get_double("sun_elevation_rad", o.sun_elevation_rad);
   o.ambient = node.get_double("ambient", o.ambient);
@@ -63,6 +63,7 @@ RenderOptions RenderOptions::from_config(const config::Node& node) {
   o.noise_seed = static_cast<std::uint64_t>(node.get_int("noise_seed", 1, {0.0, 9007199254740992.0}));
   o.blur_sigma_px = node.get_double("blur_sigma_px", o.blur_sigma_px);
   o.output_obstacle_ids = node.get_bool("output_obstacle_ids", o.output_obstacle_ids);
+  o.multithreaded = node.get_bool("multithreaded", o.multithreaded);
   check_render(o, detail::fail_for_node(node));
   return o;
 }

@@ -90,13 +90,14 @@ TEST(ForestConfig, ValidateNamesTheStruct) {
 
 TEST(RenderConfig, ReadsAndRejects) {
   const RenderOptions o = RenderOptions::from_config(
-      Node::from_string("render: {fog_distance_m: 0, noise_sigma: 3, exposure_gain: 1.5, output_obstacle_ids: true}\n",
+      Node::from_string("render: {fog_distance_m: 0, noise_sigma: 3, exposure_gain: 1.5, output_obstacle_ids: true, multithreaded: false}\n",
                         "r.yaml")
           .child("render"));
   EXPECT_DOUBLE_EQ(o.fog_distance_m, 0.0);
   EXPECT_DOUBLE_EQ(o.noise_sigma, 3.0);
   EXPECT_DOUBLE_EQ(o.exposure_gain, 1.5);
   EXPECT_TRUE(o.output_obstacle_ids);
+  EXPECT_FALSE(o.multithreaded);
   EXPECT_EQ(error_of([] {
               RenderOptions::from_config(Node::from_string("render: {exposure_gain: 0}\n", "r.yaml").child("render"));
             }),

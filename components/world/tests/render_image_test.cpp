@@ -92,6 +92,23 @@ double mean_gradient(const RenderedFrame& f, bool trees, double max_depth_m) {
   return n > 0 ? sum / n : 0.0;
 }
 
+TEST(RenderImage, ShadingOnThePoolGivesTheSameBitsAsOneThread) {
+  const Forest forest = mav::world::generate_forest(forest_options(3));
+  RenderOptions pooled = with_ids();
+  pooled.noise_sigma = 2.0;
+  RenderOptions serial = pooled;
+  serial.multithreaded = false;
+  ASSERT_TRUE(pooled.multithreaded);  // the default: the sensors component shades on every core
+  CameraRenderer rp(forest, PinholeCamera::front_640x480(), pooled), rs(forest, PinholeCamera::front_640x480(), serial);
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Isometry3d T = T_world_cam_forward({1.5 * k, 0.3 * k, 1.5}, 0.1 * k, 0.05);
+    const RenderedFrame fp = rp.render(T, {1.0, static_cast<std::uint64_t>(k)});
+    const RenderedFrame fs = rs.render(T, {1.0, static_cast<std::uint64_t>(k)});
+    EXPECT_TRUE(identical(fp.image_u8, fs.image_u8)) << "frame " << k;
+    EXPECT_TRUE(identical(fp.depth_m, fs.depth_m)) << "frame " << k;
+  }
+}
+
 TEST(RenderImage, TrunksAndGroundCarryTexture) {
   const Forest forest = mav::world::generate_forest(forest_options(3));
   CameraRenderer textured(forest, PinholeCamera::front_640x480(), with_ids());

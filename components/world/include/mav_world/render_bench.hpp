@@ -1,7 +1,7 @@
 #pragma once
 // Timing of the camera renderer: N frames of a forward camera flying a straight line through
-// a generated forest, rendered one after the other on the calling thread (the renderer
-// starts no threads, so this is one core).
+// a generated forest, rendered one after the other on the calling thread (one core: the
+// shading's thread pool is off unless the options turn it on).
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -29,6 +29,7 @@ struct RenderBenchOptions {
   RenderOptions render = [] {
     RenderOptions r;
     r.noise_sigma = 2.0;
+    r.multithreaded = false;
     return r;
   }();
 

@@ -43,6 +43,9 @@ struct RenderOptions {
   double blur_sigma_px = 0.6;
   /// Also fill RenderedFrame::obstacle_id.
   bool output_obstacle_ids = false;
+  /// Shade the rows on OpenCV's thread pool (every core); false = on the calling thread only
+  /// (one-core benchmarks). The image is the same either way, bit for bit.
+  bool multithreaded = true;
 
   void validate() const;
   /// Keys of the fields above; unknown keys and out-of-range values are refused.
