@@ -26,6 +26,8 @@ mav_add_test(planning_nodes_test SOURCES integration/planning_nodes_test.cpp
              DEPS mav_runtime mav_test_support Eigen3::Eigen octomap LABELS integration TIMEOUT 120)
 mav_add_test(mission_flight_test SOURCES integration/mission_flight_test.cpp
              DEPS mav_test_support nlohmann_json::nlohmann_json LABELS e2e TIMEOUT 240)
+mav_add_test(bag_test SOURCES integration/bag_test.cpp
+             DEPS mav_runtime mav_mcap mav_test_support nlohmann_json::nlohmann_json LABELS integration TIMEOUT 180)
 mav_add_test(link_outage_flight_test SOURCES integration/link_outage_flight_test.cpp
              DEPS mav_test_support nlohmann_json::nlohmann_json LABELS e2e TIMEOUT 180)
 

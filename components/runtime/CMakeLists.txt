@@ -18,6 +18,7 @@ add_library(mav_runtime STATIC
   src/process_stats.cpp
   src/qos_profiles.cpp
   src/rate_meter.cpp
+  src/raw_pubsub.cpp
   src/sharded_pubsub.cpp
   src/topics.cpp
   src/transport.cpp

@@ -286,5 +286,22 @@
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
+
+    <!-- replay: mav replay's writers, one per recorded topic, whatever profile the topic was
+         recorded from: RELIABLE and TRANSIENT_LOCAL offer the most (a writer matches readers
+         asking for less: best-effort video readers, volatile state readers), and the offered
+         200 ms deadline is what the command readers request (an offered deadline must be no
+         longer than the requested one). Depth 10: a burst of IMU samples at the original timing
+         is not overwritten before a reliable reader acknowledges it. -->
+    <data_writer profile_name="replay">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>10</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <deadline><period><sec>0</sec><nanosec>200000000</nanosec></period></deadline>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
   </profiles>
 </dds>

@@ -13,7 +13,7 @@ struct RawBytes {
   std::vector<std::uint8_t> bytes;  // encapsulation header + CDR body
 };
 
-class RawBytesType final : public eprosima::fastdds::dds::TopicDataType {
+class RawBytesType : public eprosima::fastdds::dds::TopicDataType {
  public:
   RawBytesType(const std::string& type_name, bool keyed) {
     setName(type_name.c_str());

@@ -3,6 +3,7 @@
 
 #include <iostream>
 
+#include "bag_command.hpp"
 #include "bench_command.hpp"
 #include "dataset_command.hpp"
 #include "controller_commands.hpp"
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
   mav::tools::register_mission_command(app);
   mav::tools::register_fly_command(app);
   mav::tools::register_planner_command(app);
+  mav::tools::register_bag_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Error& e) {
