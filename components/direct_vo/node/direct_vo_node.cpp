@@ -31,6 +31,9 @@ namespace mav::direct_vo {
 
 namespace {
 
+/// A depth map is due this fraction of its period after the last one (stamp jitter; see process).
+constexpr double kDepthDueFraction = 0.9;
+
 struct PendingFrame {
   std::int64_t t_ns = 0;
   cv::Mat image_u8;
@@ -311,8 +314,11 @@ class VoComponent final : public runtime::Component {
       keyframe_t_ns_ = frame.t_ns;
     }
     publish_pose(r);
-    const bool depth_due = r.is_new_keyframe ||
-                           frame.t_ns - last_depth_ns_ >= static_cast<std::int64_t>(1e9 / options_.depth_rate_hz);
+    // Due a little early: frame stamps sit on the simulator's 5 ms grid (a 15 Hz camera's frames
+    // are 65 or 70 ms apart), and an exact 1/rate test skipped every 65 ms frame -- the maps
+    // came at 10 Hz where 15 Hz was configured.
+    const auto depth_period_ns = static_cast<std::int64_t>(kDepthDueFraction * 1e9 / options_.depth_rate_hz);
+    const bool depth_due = r.is_new_keyframe || frame.t_ns - last_depth_ns_ >= depth_period_ns;
     if (vo.has_keyframe() && depth_due && r.status != VoStatus::kLost) {
       last_depth_ns_ = frame.t_ns;
       publish_depth(vo, r);
