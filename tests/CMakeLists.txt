@@ -30,6 +30,8 @@ mav_add_test(bag_test SOURCES integration/bag_test.cpp
              DEPS mav_runtime mav_mcap mav_test_support nlohmann_json::nlohmann_json LABELS integration TIMEOUT 180)
 mav_add_test(link_outage_flight_test SOURCES integration/link_outage_flight_test.cpp
              DEPS mav_test_support nlohmann_json::nlohmann_json LABELS e2e TIMEOUT 180)
+mav_add_test(security_test SOURCES integration/security_test.cpp
+             DEPS mav_runtime mav_security mav_test_support LABELS integration TIMEOUT 90)
 
 # Flights that run several processes in (simulated) real time and count best-effort streams: run
 # them alone, so a parallel test's load cannot make a loaded 2-core machine drop their samples.

@@ -19,6 +19,7 @@ add_library(mav_runtime STATIC
   src/qos_profiles.cpp
   src/rate_meter.cpp
   src/raw_pubsub.cpp
+  src/security_properties.cpp
   src/sharded_pubsub.cpp
   src/topics.cpp
   src/transport.cpp
@@ -26,7 +27,7 @@ add_library(mav_runtime STATIC
 target_include_directories(mav_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(mav_runtime PUBLIC mav_config mav_idl mav_link mav_link_fec fastrtps fastcdr Threads::Threads CLI11::CLI11
-                                  PRIVATE tinyxml2)
+                                  PRIVATE tinyxml2 mav_security)
 target_compile_definitions(mav_runtime PRIVATE MAV_SOURCE_DIR_PATH="${CMAKE_SOURCE_DIR}")
 
 if(MAV_BUILD_TESTS)

@@ -8,7 +8,6 @@ target_include_directories(mav_tools_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/
 
 add_executable(mav
   src/bag_command.cpp
-  src/bag_topics.cpp
   src/bench_base_station.cpp
   src/bench_command.cpp
   src/bench_flight_software.cpp
@@ -30,6 +29,7 @@ add_executable(mav
   src/planner_command.cpp
   src/record_command.cpp
   src/replay_command.cpp
+  src/security_command.cpp
   src/sysid_command.cpp
   src/main.cpp
   src/stop_signal.cpp
@@ -37,8 +37,8 @@ add_executable(mav
   src/topic_command.cpp
   src/vo_sequence.cpp)
 target_link_libraries(mav PRIVATE mav_tools_reports mav_msgconv mav_runtime mav_runtime_bench mav_introspection mav_launch mav_sensors_core mav_sim_core mav_world_core
-                      mav_evaluation_core mav_geometry_core mav_controller_eval mav_direct_vo_core mav_direct_vo_sim mav_planner_core mav_mapper_sim mav_state_estimator_eval
-                      mav_mcap nlohmann_json::nlohmann_json CLI11::CLI11 yaml-cpp)
+                      mav_evaluation_core mav_geometry_core mav_controller_eval mav_direct_vo_core mav_direct_vo_sim mav_planner_core mav_mapper_sim mav_state_estimator_eval mav_security
+                      mav_mcap mav_topic_recorder nlohmann_json::nlohmann_json CLI11::CLI11 yaml-cpp)
 
 
 if(MAV_BUILD_TESTS)

@@ -95,6 +95,27 @@ fs::path require_existing_file(const Node& owner, std::string_view key, const st
   return resolved;
 }
 
+/// The `security` directory: it must exist and hold a credentials folder for every host of the
+/// file (made by `mav security init`); the components check the credentials themselves.
+fs::path require_security_dir(const Node& root, const std::string& value, const fs::path& base,
+                              const std::vector<HostSpec>& hosts) {
+  const fs::path dir = resolve(base, value);
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    root.fail("security", "an existing directory made by `mav security init` (relative paths are resolved against " +
+                              base.string() + ")",
+              "'" + value + "', which is not a directory");
+  }
+  for (const auto& h : hosts) {
+    if (!fs::is_directory(dir / h.name, ec)) {
+      root.fail("security", "a directory with a credentials folder per host (mav security init --out " + value +
+                                " --hosts <the hosts of this file>)",
+                "'" + value + "' without '" + h.name + "/'");
+    }
+  }
+  return dir;
+}
+
 RestartSpec parse_restart(const Node& c) {
   RestartSpec r;
   const std::string policy = c.get_enum("restart", "never", {kPolicyNames[0], kPolicyNames[1], kPolicyNames[2]});
@@ -239,7 +260,7 @@ std::vector<std::string> available_components(const fs::path& bin_dir) {
 }
 
 DeployFile parse_deploy(const Node& root, const DeployPaths& paths) {
-  root.reject_unknown_keys({"domain", "transport", "link", "qos", "vehicle", "hosts"});
+  root.reject_unknown_keys({"domain", "transport", "link", "qos", "vehicle", "security", "hosts"});
   DeployFile d;
   d.file = root.file();
   ComponentContext ctx{paths, fs::absolute(paths.root).lexically_normal(), {}};
@@ -261,6 +282,9 @@ DeployFile parse_deploy(const Node& root, const DeployPaths& paths) {
     root.fail("hosts", "a non-empty mapping of host names to their components", kind_of(hosts));
   }
   for (const auto& name : hosts.keys()) d.hosts.push_back(parse_host(hosts, name, d, ctx));
+  if (const std::string security = root.get_string("security", ""); !security.empty()) {
+    d.security = require_security_dir(root, security, ctx.root, d.hosts);
+  }
   const bool any_lossy = std::any_of(d.hosts.begin(), d.hosts.end(), [](const HostSpec& h) {
     return h.transport == kLossyTransport;
   });

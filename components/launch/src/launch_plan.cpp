@@ -61,6 +61,7 @@ std::vector<std::string> standard_args(const DeployFile& deploy, const HostSpec&
   }
   argv.insert(argv.end(), {"--vehicle", o.vehicle.value_or(deploy.vehicle), "--host", host.name});
   if (!hl.link.empty()) argv.insert(argv.end(), {"--link", hl.link});
+  if (!deploy.security.empty()) argv.insert(argv.end(), {"--security", deploy.security.string()});
   argv.insert(argv.end(), c.args.begin(), c.args.end());
   return argv;
 }

@@ -310,3 +310,24 @@ TEST_F(DeployFileTest, BadLinksNameTheKeyAndTheAllowedForms) {
 }
 
 }  // namespace
+
+TEST_F(DeployFileTest, SecurityDirectoryNeedsAFolderPerHost) {
+  const std::string two_hosts = one_component("") +
+                                "  base_station:\n    components:\n      - component: planner\n"
+                                "        config: config/planner/default.yaml\n";
+  EXPECT_TRUE(load(two_hosts).security.empty());  // security off by default
+  tree.write("secure/vehicle/cert.pem", "x\n");
+  tree.write("secure/base_station/cert.pem", "x\n");
+  EXPECT_EQ(load("security: secure\n" + two_hosts).security, tree.root() / "secure");
+  EXPECT_EQ(load("security: " + (tree.root() / "secure").string() + "\n" + two_hosts).security, tree.root() / "secure");
+
+  EXPECT_NE(error_of("security: nowhere\n" + two_hosts)
+                .find("deploy/x.yaml: key 'security': expected an existing directory made by `mav security init` "
+                      "(relative paths are resolved against " + tree.root().string() + "), got 'nowhere', which is "
+                      "not a directory"),
+            std::string::npos)
+      << error_of("security: nowhere\n" + two_hosts);
+  std::filesystem::remove_all(tree.root() / "secure/base_station");
+  EXPECT_NE(error_of("security: secure\n" + two_hosts).find("got 'secure' without 'base_station/'"), std::string::npos)
+      << error_of("security: secure\n" + two_hosts);
+}

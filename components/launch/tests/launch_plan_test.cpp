@@ -60,6 +60,23 @@ TEST(LaunchPlan, NoQosKeyMeansNoQosArgument) {
                                                     "shm", "--vehicle", "mav1", "--host", "base_station"}));
 }
 
+TEST(LaunchPlan, SecurityGoesToEveryComponent) {
+  DeployFile d = two_hosts();
+  d.security = "/repo/secure";
+  for (const auto& p : mav::launch::plan_launch(d, {}, {})) {
+    const auto at = std::find(p.argv.begin(), p.argv.end(), "--security");
+    ASSERT_NE(at, p.argv.end()) << p.name;
+    ASSERT_NE(at + 1, p.argv.end());
+    EXPECT_EQ(*(at + 1), "/repo/secure");
+    // Right after --host (and --link): the component's own extra args stay last.
+    EXPECT_EQ(*(at - 2), "--host") << p.name;
+  }
+  d.security.clear();
+  for (const auto& p : mav::launch::plan_launch(d, {}, {})) {
+    EXPECT_EQ(std::find(p.argv.begin(), p.argv.end(), "--security"), p.argv.end()) << p.name;
+  }
+}
+
 TEST(LaunchPlan, HostSelection) {
   const auto plan = mav::launch::plan_launch(two_hosts(), {"vehicle"}, {});
   ASSERT_EQ(plan.size(), 2u);

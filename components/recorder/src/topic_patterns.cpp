@@ -1,10 +1,10 @@
-#include "bag_topics.hpp"
+#include "mav_recorder/topic_patterns.hpp"
 
 #include <fnmatch.h>
 
 #include <algorithm>
 
-namespace mav::tools {
+namespace mav::recorder {
 
 std::string ros_topic_name(const std::string& dds_name) {
   if (dds_name.rfind("rt/", 0) == 0) return dds_name.substr(2);
@@ -45,4 +45,4 @@ std::string describe_unmatched(const std::vector<std::string>& unmatched, const 
   return s;
 }
 
-}  // namespace mav::tools
+}  // namespace mav::recorder

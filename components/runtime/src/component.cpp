@@ -11,6 +11,7 @@
 #include "mav_runtime/lockstep.hpp"
 #include "mav_runtime/process_stats.hpp"
 #include "mav_runtime/pubsub.hpp"
+#include "mav_security/check.hpp"
 #include "mav_systemPubSubTypes.h"
 #include "rosgraph_msgsPubSubTypes.h"
 
@@ -32,6 +33,7 @@ struct CommonFlags {
   bool use_sim_time = false;
   bool lockstep = false;
   double heartbeat_period_s = 1.0;
+  std::string security_dir;
 };
 
 /// Publishes the component's heartbeat: state, CPU, memory and every counter.
@@ -106,6 +108,10 @@ int run_component(int argc, char** argv, const ComponentSpec& spec) {
                      "--use-sim-time)");
   app.add_option("--heartbeat-period", flags.heartbeat_period_s, "seconds between heartbeats")
       ->check(CLI::Range(0.05, 60.0))->capture_default_str();
+  app.add_option("--security", flags.security_dir,
+                 "DDS Security directory (`mav security init`): authenticate as --host, encrypt and sign as its "
+                 "governance says, publish/subscribe only what the host's permissions grant")
+      ->check(CLI::ExistingDirectory);
   if (spec.add_options) spec.add_options(app);
   try {
     app.parse(argc, argv);
@@ -141,6 +147,14 @@ int run_component(int argc, char** argv, const ComponentSpec& spec) {
                                   flags.transport);
     }
     popts.name = flags.vehicle_id + "/" + flags.instance_name;
+    if (!flags.security_dir.empty()) {
+      // Credentials that cannot work are a configuration error (exit 2, one line naming the
+      // file), found before the participant is made.
+      if (const auto problem = security::check_security_dir(flags.security_dir, flags.host)) {
+        throw std::invalid_argument("--security " + flags.security_dir + " --host " + flags.host + ": " + *problem);
+      }
+      popts.security_dir = flags.security_dir;
+    }
     const bool member = flags.lockstep && !spec.lockstep_coordinator;
     if (flags.lockstep) {
       popts.lockstep = member ? LockstepRole::kMember : LockstepRole::kCoordinator;

@@ -26,6 +26,7 @@
 #include "mav_runtime/link_hosts.hpp"
 #include "qos_profiles.hpp"
 #include "raw_type.hpp"
+#include "security_properties.hpp"
 
 namespace mav::runtime {
 
@@ -124,9 +125,12 @@ class ReaderCoreImpl final : public detail::ReaderCore, public dds::DataReaderLi
   void attach(dds::DataReader* reader) { reader_ = reader; }
 
   ~ReaderCoreImpl() override {
-    // Deleting the reader first guarantees no listener call is running or will run.
-    reader_->set_listener(nullptr);
-    subscriber_->delete_datareader(reader_);
+    // Deleting the reader first guarantees no listener call is running or will run. No reader:
+    // Fast DDS refused it (with security, a topic the host may not subscribe).
+    if (reader_ != nullptr) {
+      reader_->set_listener(nullptr);
+      subscriber_->delete_datareader(reader_);
+    }
     if (sample_ != nullptr) type_->deleteData(sample_);
     for (const Kept& k : kept_) type_->deleteData(k.sample);
   }
@@ -386,6 +390,8 @@ Participant::Participant(const ParticipantOptions& options, Logger& log, Counter
   if (options.domain_id < 0 || options.domain_id > 230) {
     throw std::invalid_argument("domain id must be in [0, 230], got " + std::to_string(options.domain_id));
   }
+  // Before anything touches Fast DDS: a bad directory is refused with the file and the reason.
+  if (!options.security_dir.empty()) require_valid_security(options.security_dir, options.host);
   impl_->exempt_topics.insert(options.lockstep_exempt_topics.begin(), options.lockstep_exempt_topics.end());
   impl_->qos_file = options.qos_file.empty() ? qos::default_profiles_file() : options.qos_file;
   impl_->profiles = &qos::load(impl_->qos_file);
@@ -397,6 +403,7 @@ Participant::Participant(const ParticipantOptions& options, Logger& log, Counter
     throw std::runtime_error("Fast DDS has no participant profile '" + options.participant_profile + "'");
   }
   pqos.name(options.name);
+  if (!options.security_dir.empty()) add_security_properties(options.security_dir, options.host, pqos);
   TransportRequest request;
   request.transport = options.transport;
   request.domain_id = options.domain_id;
@@ -414,7 +421,9 @@ Participant::Participant(const ParticipantOptions& options, Logger& log, Counter
   impl_->participant = factory->create_participant(options.domain_id, pqos, &impl_->discovery, mask);
   if (impl_->participant == nullptr) {
     throw std::runtime_error("Fast DDS refused to create a participant on domain " + std::to_string(options.domain_id) +
-                             " with transport " + std::string(to_string(options.transport)));
+                             " with transport " + std::string(to_string(options.transport)) +
+                             (options.security_dir.empty() ? "" : " and security " + options.security_dir + " as host " +
+                                                                      options.host));
   }
   if (options.transport == Transport::kLossyUdp) {
     const auto id = pqos.wire_protocol().participant_id;
@@ -453,7 +462,12 @@ std::shared_ptr<detail::WriterCore> Participant::create_writer(std::unique_ptr<d
   impl_->publisher->get_datawriter_qos_from_profile(profile, wqos);
   if (impl_->options.lockstep != LockstepRole::kNone) make_lockstep_safe(wqos);
   dds::DataWriter* writer = impl_->publisher->create_datawriter(t, wqos);
-  if (writer == nullptr) throw std::runtime_error("cannot create a writer on " + topic + " with profile " + profile);
+  if (writer == nullptr) {
+    throw std::runtime_error("cannot create a writer on " + topic + " with profile " + profile +
+                             (impl_->options.security_dir.empty()
+                                  ? std::string()
+                                  : " (with security: does host '" + impl_->options.host + "' have permission to publish it?)"));
+  }
   const bool counted = impl_->counted(topic);
   auto core = std::make_shared<WriterCoreImpl>(impl_->publisher, writer, topic, impl_->counters.get(topic + ".sent"),
                                                impl_->counters.get(topic + ".refused"),
@@ -486,7 +500,12 @@ std::shared_ptr<detail::ReaderCore> Participant::create_reader(std::unique_ptr<d
     impl_->counted_readers.push_back(core);
   }
   dds::DataReader* reader = impl_->subscriber->create_datareader(t, rqos, core.get(), dds::StatusMask::data_available());
-  if (reader == nullptr) throw std::runtime_error("cannot create a reader on " + topic + " with profile " + profile);
+  if (reader == nullptr) {
+    throw std::runtime_error("cannot create a reader on " + topic + " with profile " + profile +
+                             (impl_->options.security_dir.empty()
+                                  ? std::string()
+                                  : " (with security: does host '" + impl_->options.host + "' have permission to subscribe it?)"));
+  }
   core->attach(reader);
   return core;
 }

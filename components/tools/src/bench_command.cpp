@@ -12,6 +12,7 @@
 #include "mav_sim/simulation.hpp"
 #include "mav_world/forest.hpp"
 #include "mav_world/render_bench.hpp"
+#include "security_command.hpp"
 
 namespace mav::tools {
 
@@ -25,9 +26,51 @@ struct DdsBenchFlags {
   int domain_id = 0;
   std::string qos_file;
   bool json = false;
+  std::string security_dir;  // set: plain against secured participants instead of raw against wrapper
 };
 
+/// `bench dds --security DIR`: each stream without and with DDS Security, side by side.
+int run_secured_dds_bench(const DdsBenchFlags& flags) {
+  SecurityBenchOptions o;
+  o.security_dir = flags.security_dir;
+  o.transports = flags.transports;
+  o.domain_id = flags.domain_id;
+  o.samples = flags.samples;
+  o.warmup = flags.warmup;
+  o.rounds = flags.rounds;
+  o.qos_file = flags.qos_file;
+  const std::vector<SecurityBenchRow> rows = run_security_bench(o);
+  if (flags.json) {
+    nlohmann::ordered_json out = nlohmann::ordered_json::array();
+    auto side = [](const SecurityBenchRow::Side& s) {
+      return nlohmann::ordered_json{{"samples", s.samples}, {"lost", s.lost},       {"p50_us", s.p50_us},
+                                    {"p95_us", s.p95_us},   {"p99_us", s.p99_us}, {"cpu_us_per_message", s.cpu_us_per_message}};
+    };
+    for (const auto& r : rows) {
+      out.push_back({{"message", r.message}, {"direction", r.direction}, {"transport", r.transport},
+                     {"protection", r.protection}, {"payload_bytes", r.payload_bytes},
+                     {"plain", side(r.plain)}, {"secured", side(r.secured)}});
+    }
+    std::cout << out.dump(2) << std::endl;
+    return 0;
+  }
+  std::printf("%-20s %-22s %-4s %-8s %8s | %9s %9s | %9s %9s | %9s %9s | %s\n", "message", "direction", "tr.",
+              "data", "bytes", "p50 plain", "p50 sec", "p95 plain", "p95 sec", "cpu plain", "cpu sec", "lost");
+  for (const auto& r : rows) {
+    std::printf("%-20s %-22s %-4s %-8s %8zu | %9.1f %9.1f | %9.1f %9.1f | %9.1f %9.1f | %zu/%zu\n", r.message.c_str(),
+                r.direction.c_str(), r.transport.c_str(), r.protection.c_str(), r.payload_bytes, r.plain.p50_us,
+                r.secured.p50_us, r.plain.p95_us, r.secured.p95_us, r.plain.cpu_us_per_message,
+                r.secured.cpu_us_per_message, r.plain.lost, r.secured.lost);
+  }
+  std::printf("one-way latency [us] writer -> reader callback and process CPU [us] per message (both participants, every "
+              "thread); %zu rounds x %zu messages per side (after %zu warm-up each); data = the governance's "
+              "protection of the topic\n",
+              flags.rounds, flags.samples, flags.warmup);
+  return 0;
+}
+
 int run_dds_bench(const DdsBenchFlags& flags) {
+  if (!flags.security_dir.empty()) return run_secured_dds_bench(flags);
   std::vector<runtime::bench::LatencyResult> results;
   for (const auto& t : flags.transports) {
     runtime::bench::DdsLatencyOptions o;
@@ -149,6 +192,10 @@ void register_bench_command(CLI::App& app) {
   dds->add_option("--domain", flags->domain_id, "DDS domain id")->check(CLI::Range(0, 230))->capture_default_str();
   dds->add_option("--qos", flags->qos_file, "Fast DDS XML profiles");
   dds->add_flag("--json", flags->json, "machine-readable output");
+  dds->add_option("--security", flags->security_dir,
+                  "DDS Security set (`mav security init`): measure every stream plain and secured (identities "
+                  "vehicle and base_station) side by side, one-way, with CPU per message")
+      ->check(CLI::ExistingDirectory);
   dds->final_callback([flags] { throw CLI::RuntimeError(run_dds_bench(*flags)); });
 
   auto render = std::make_shared<RenderBenchFlags>();

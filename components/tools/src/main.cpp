@@ -12,6 +12,7 @@
 #include "mav_launch/launch_command.hpp"
 #include "mav_runtime/paths.hpp"
 #include "planner_command.hpp"
+#include "security_command.hpp"
 #include "topic_command.hpp"
 
 int main(int argc, char** argv) {
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
   mav::tools::register_mission_command(app);
   mav::tools::register_fly_command(app);
   mav::tools::register_planner_command(app);
+  mav::tools::register_security_command(app);
   mav::tools::register_bag_commands(app);
   try {
     app.parse(argc, argv);

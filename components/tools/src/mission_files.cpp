@@ -55,7 +55,7 @@ YAML::Node xy(const Eigen::Vector2d& v) {
 }  // namespace
 
 FlightFiles write_flight_files(const MissionSpec& m, const std::string& src, const std::string& out_dir, int domain_id,
-                               const FlightTransport& transport) {
+                               const FlightTransport& transport, bool record) {
   std::filesystem::create_directories(out_dir);
   const std::string why = "written by mav fly --mission " + m.file;
   FlightFiles f;
@@ -168,6 +168,22 @@ FlightFiles write_flight_files(const MissionSpec& m, const std::string& src, con
         args.push_back(m.mode);
       }
     }
+  }
+  if (record) {
+    // First of the first host: the launcher starts it before any publisher (it discovers each
+    // topic as it appears) and stops it last (children stop last started first).
+    YAML::Node rec;
+    rec["out"] = std::filesystem::absolute(out_dir + "/flight.mcap").string();
+    YAML::Node entry;
+    entry["name"] = "recorder";
+    entry["component"] = "recorder";
+    entry["config"] = save(rec, out_dir + "/recorder.yaml", why + ": every topic of the flight");
+    entry["restart"] = "never";
+    YAML::Node first_host = deploy["hosts"].begin()->second;
+    YAML::Node components(YAML::NodeType::Sequence);
+    components.push_back(entry);
+    for (auto c : first_host["components"]) components.push_back(c);
+    first_host["components"] = components;
   }
   f.deploy = save(deploy, out_dir + "/deploy.yaml", why + ": every host on this machine, mode " + m.mode);
   return f;

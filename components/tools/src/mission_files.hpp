@@ -26,8 +26,10 @@ struct FlightTransport {
   bool lockstep = false;
 };
 
-/// Throws std::runtime_error naming the file when one cannot be read or written.
+/// Throws std::runtime_error naming the file when one cannot be read or written. `record`: the
+/// deploy file also starts the recorder (mav_recorder) first of all, so it stops last, writing
+/// every topic into <out_dir>/flight.mcap.
 FlightFiles write_flight_files(const MissionSpec& mission, const std::string& source_dir, const std::string& out_dir,
-                               int domain_id, const FlightTransport& transport = {});
+                               int domain_id, const FlightTransport& transport = {}, bool record = false);
 
 }  // namespace mav::tools

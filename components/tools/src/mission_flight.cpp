@@ -103,7 +103,7 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   outcome.out_dir = req.out.empty() ? "/tmp/mav_flight_" + std::to_string(::getpid()) : req.out;
   const std::string& out = outcome.out_dir;
   const FlightFiles files =
-      write_flight_files(m, src, out, domain, {req.transport, req.qos_file, req.link, req.lockstep});
+      write_flight_files(m, src, out, domain, {req.transport, req.qos_file, req.link, req.lockstep}, req.record);
 
   const launch::DeployPaths paths{src, runtime::executable_dir()};
   const launch::DeployFile deploy = launch::load_deploy_file(files.deploy, paths);
@@ -204,6 +204,7 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
                            {"speed_mps", m.speed_mps},
                            {"wind", m.wind},
                            {"timing", req.lockstep ? "lockstep" : "realtime"},
+                           {"recording", req.record ? nlohmann::json(out + "/flight.mcap") : nlohmann::json(nullptr)},
                            {"end", end_reason},
                            {"distance_m", p.distance_m},
                            {"autonomous_distance_m", p.autonomous_m},
@@ -361,6 +362,9 @@ void print_flight_summary(const nlohmann::ordered_json& j, const std::string& ou
                 c.value("mean_cpu_percent", 0.0), c.value("max_cpu_percent", 0.0), c.value("peak_rss_mb", 0.0));
   }
   std::printf("report: %s/report.html (summary.json, topdown.png, frames/, flight.log beside it)\n", out.c_str());
+  if (j.contains("recording") && j["recording"].is_string()) {
+    std::printf("recording: %s (mav bag info / mav replay; opens in Foxglove)\n", j["recording"].get<std::string>().c_str());
+  }
 }
 
 void add_fly_mission_options(CLI::App& fly) {
@@ -387,6 +391,9 @@ void add_fly_mission_options(CLI::App& fly) {
                  "rate_mbps=10,burst=3 (every host on lossy-udp)");
   fly.add_option("--qos", r.qos_file, "Fast DDS XML profiles (default config/qos/profiles.xml)")
       ->check(CLI::ExistingFile);
+  fly.add_flag("--record", r.record,
+               "record every topic into <out>/flight.mcap (MCAP: Foxglove, ros2 bag; mav replay, mav bag info)")
+      ->excludes(fly.get_option("--link"));
   fly.add_flag("--json", flags->json, "machine-readable summary on stdout");
   fly.add_flag("--dry-run", r.dry_run, "write the flight's files and print its command lines, fly nothing");
   fly.callback([flags, &fly] {

@@ -24,6 +24,7 @@ struct MissionFlightRequest {
   bool handle_signals = true;          ///< Ctrl-C stops the flight (and writes what was flown)
   bool dry_run = false;                ///< write the flight's files and print its command lines only
   bool lockstep = false;               ///< the simulator waits for every component at every step
+  bool record = false;                 ///< every topic into <out>/flight.mcap (the recorder component)
 };
 
 struct MissionFlightOutcome {

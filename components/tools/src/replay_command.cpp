@@ -16,7 +16,7 @@
 #include <map>
 #include <thread>
 
-#include "bag_topics.hpp"
+#include "mav_recorder/topic_patterns.hpp"
 #include "mav_evaluation/percentiles.hpp"
 #include "mav_introspection/idl_schema.hpp"
 #include "mav_mcap/reader.hpp"
@@ -81,8 +81,8 @@ int run_replay(const ReplayFlags& flags) {
   }
   std::vector<std::string> present;
   for (const auto& [id, cs] : channels) present.push_back(target_of(cs.first, cs.second, schemas).topic);
-  if (const auto unmatched = unmatched_patterns(flags.topics, present); !unmatched.empty()) {
-    std::cerr << "replay: " << flags.file << ": " << describe_unmatched(unmatched, present) << std::endl;
+  if (const auto unmatched = recorder::unmatched_patterns(flags.topics, present); !unmatched.empty()) {
+    std::cerr << "replay: " << flags.file << ": " << recorder::describe_unmatched(unmatched, present) << std::endl;
     return 2;
   }
 
@@ -91,7 +91,7 @@ int run_replay(const ReplayFlags& flags) {
   std::map<std::uint16_t, std::uint64_t> published;
   for (const auto& [id, cs] : channels) {
     const ChannelTarget t = target_of(cs.first, cs.second, schemas);
-    if (!topic_selected(flags.topics, t.topic)) continue;
+    if (!recorder::topic_selected(flags.topics, t.topic)) continue;
     if (t.type.empty()) {
       std::cerr << "replay: channel " << cs.first.topic << " has no DDS type (no schema, no dds_type metadata); skipped"
                 << std::endl;

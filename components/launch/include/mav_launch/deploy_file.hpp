@@ -10,6 +10,10 @@
 // lossy-udp emulates the radio link between the vehicle side (hosts sim, vehicle) and the base
 // station (host base_station): `link: "loss=10,delay_ms=20,jitter_ms=5,rate_mbps=10,burst=3"`
 // at the top (every lossy-udp host) or per lossy-udp host (mav_runtime/link_emulation.hpp).
+//
+// DDS Security: `security: DIR` at the top (a directory made by `mav security init`, relative
+// paths resolved like config paths) gives every component `--security DIR`: each authenticates
+// as its host, with the host's permissions (mav_security/access_table.hpp).
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -68,12 +72,14 @@ struct DeployFile {
   std::string link;
   std::filesystem::path qos;      ///< absolute Fast DDS XML profiles file; empty when not given
   std::string vehicle = "mav1";   ///< vehicle id, also the topic namespace
+  /// Absolute DDS Security directory with a folder per host of the file; empty: security off.
+  std::filesystem::path security;
   std::vector<HostSpec> hosts;    ///< in file order
 };
 
 /// Where relative paths point and where the component executables live.
 struct DeployPaths {
-  std::filesystem::path root;     ///< repo root: base of relative config and qos paths
+  std::filesystem::path root;     ///< repo root: base of relative config, qos and security paths
   std::filesystem::path bin_dir;  ///< directory holding the mav_<component> executables
 };
 

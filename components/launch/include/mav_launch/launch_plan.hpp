@@ -28,7 +28,8 @@ void validate_overrides(const LaunchOverrides& overrides);
 
 /// The processes of `hosts` (all hosts of the file when empty), in file order. Each gets
 /// `--config <abs> --domain <N> --transport <t> [--qos <abs>] --vehicle <id> --host <host>
-/// [--link <spec>]` and then its extra args; --link only on a lossy-udp host with a link. An
+/// [--link <spec>] [--security <abs>]` and then its extra args; --link only on a lossy-udp host
+/// with a link, --security when the file has `security`. An
 /// unknown host throws ConfigError naming the file, key 'hosts' and the hosts the file has.
 std::vector<ProcessSpec> plan_launch(const DeployFile& deploy, const std::vector<std::string>& hosts,
                                      const LaunchOverrides& overrides);

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-namespace mav::tools {
+namespace mav::recorder {
 
 /// "rt/mav1/imu" -> "/mav1/imu"; names without the "rt/" prefix are returned unchanged.
 std::string ros_topic_name(const std::string& dds_name);
@@ -19,4 +19,4 @@ std::vector<std::string> unmatched_patterns(const std::vector<std::string>& patt
 /// "pattern '/x/*' matches no topic; topics present: /mav1/imu, /mav1/state" for the refusal.
 std::string describe_unmatched(const std::vector<std::string>& unmatched, const std::vector<std::string>& topics);
 
-}  // namespace mav::tools
+}  // namespace mav::recorder

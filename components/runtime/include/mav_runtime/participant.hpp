@@ -41,6 +41,12 @@ struct ParticipantOptions {
   LockstepRole lockstep = LockstepRole::kNone;
   /// Lockstep: topics neither counted nor deferred (the clock, the acks, the heartbeat).
   std::vector<std::string> lockstep_exempt_topics;
+  /// DDS Security directory (`mav security init`; mav_security/layout.hpp), "" = security off.
+  /// Set: the participant authenticates as `host` (its certificate and permissions in
+  /// <dir>/<host>/), talks only to participants of the same identity CA, and may publish and
+  /// subscribe only what the host's signed permissions grant; the governance decides what is
+  /// signed or encrypted. The directory is checked before anything else.
+  std::string security_dir;
 };
 
 /// When a sample was written (source clock) and taken here (local wall clock), in ns.
@@ -98,7 +104,8 @@ void disable_intraprocess_delivery();
 class Participant {
  public:
   /// Throws mav::config::ConfigError for a malformed QoS file or an unknown profile name, and
-  /// std::runtime_error when Fast DDS refuses to create the participant.
+  /// std::runtime_error when Fast DDS refuses to create the participant or when the security
+  /// directory does not hold valid credentials for the host ("security: <file>: <what>").
   Participant(const ParticipantOptions& options, Logger& log, Counters& counters);
   ~Participant();
   Participant(const Participant&) = delete;
@@ -108,7 +115,8 @@ class Participant {
   Logger& log();
   Counters& counters();
 
-  /// Type-erased endpoints; `type` is a fresh instance of the generated PubSubType.
+  /// Type-erased endpoints; `type` is a fresh instance of the generated PubSubType. With
+  /// security, an endpoint the host's permissions do not grant throws std::runtime_error.
   std::shared_ptr<detail::WriterCore> create_writer(std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type,
                                                     const std::string& topic, const std::string& profile);
   std::shared_ptr<detail::ReaderCore> create_reader(std::unique_ptr<eprosima::fastdds::dds::TopicDataType> type,
