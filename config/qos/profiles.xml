@@ -287,6 +287,22 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
+    <!-- record: the recorder's readers (mav record, the recorder component), one per topic of any
+         type: best effort and volatile so they match every writer; depth 64 (0.3 s of the
+         200 Hz streams while the writer thread closes a chunk); payloads from a reusable pool
+         (DYNAMIC_REUSABLE) sized by what is in flight: with PREALLOCATED_WITH_REALLOC every one
+         of the history's slots grew to the largest sample of its topic (depth maps 2.4 MB) with
+         calloc and page faults - half of the recorder's CPU in a 15 s flight - and would have held
+         depth x 2.4 MB for ever. -->
+    <data_reader profile_name="record">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <historyMemoryPolicy>DYNAMIC_REUSABLE</historyMemoryPolicy>
+    </data_reader>
+
     <!-- replay: mav replay's writers, one per recorded topic, whatever profile the topic was
          recorded from: RELIABLE and TRANSIENT_LOCAL offer the most (a writer matches readers
          asking for less: best-effort video readers, volatile state readers), and the offered

@@ -6,7 +6,9 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <span>
 #include <thread>
+#include <vector>
 
 #include "mav_introspection/idl_schema.hpp"
 #include "mav_mcap/writer.hpp"
@@ -34,7 +36,30 @@ std::string ros_type_name(const std::string& idl_name) {
 struct Pending {
   std::uint16_t channel = 0;
   std::uint32_t sequence = 0;
-  runtime::RawSample sample;
+  std::vector<std::uint8_t> cdr;
+  runtime::ReceiveInfo info;
+};
+
+/// Buffers handed back by the writer thread for the next samples: a fresh allocation of a
+/// megabyte-sized image is page faults and zeroing, the larger part of a recording's cost.
+/// Small and large buffers are kept apart so a small sample never takes (and pins) a large one.
+class BufferPool {
+ public:
+  std::vector<std::uint8_t> take(std::size_t size) {
+    auto& pool = size > kSmallBytes ? large_ : small_;
+    if (pool.empty()) return {};
+    std::vector<std::uint8_t> b = std::move(pool.back());
+    pool.pop_back();
+    return b;
+  }
+  void give(std::vector<std::uint8_t>&& b) {
+    auto& pool = b.capacity() > kSmallBytes ? large_ : small_;
+    if (pool.size() < (b.capacity() > kSmallBytes ? kMaxLarge : kMaxSmall)) pool.push_back(std::move(b));
+  }
+
+ private:
+  static constexpr std::size_t kSmallBytes = 64 * 1024, kMaxSmall = 512, kMaxLarge = 24;
+  std::vector<std::vector<std::uint8_t>> small_, large_;
 };
 
 }  // namespace
@@ -78,15 +103,18 @@ struct TopicRecorder::Impl {
     }
     // Best effort with a deep history: matches every writer (reliable or not) and loses
     // nothing the transport delivers while the writer thread is busy.
-    readers[topic] = participant.create_raw_reader(
-        type_name, keyed, topic, "sensor_record", [this, channel, topic](const runtime::RawSample& s) {
+    readers[topic] = participant.create_raw_view_reader(
+        type_name, keyed, topic, "record",
+        [this, channel, topic](std::span<const std::uint8_t> cdr, const runtime::ReceiveInfo& info) {
           std::lock_guard<std::mutex> lock(queue_mutex);
-          if (queued_bytes + s.cdr.size() > max_queued_bytes) {
+          if (queued_bytes + cdr.size() > max_queued_bytes) {
             ++dropped;
             return;
           }
-          queued_bytes += s.cdr.size();
-          queue.push_back({channel, sequences[channel]++, s});
+          queued_bytes += cdr.size();
+          std::vector<std::uint8_t> bytes = pool.take(cdr.size());
+          bytes.assign(cdr.begin(), cdr.end());
+          queue.push_back({channel, sequences[channel]++, std::move(bytes), info});
           ++counts[topic];
           queue_cv.notify_one();
         });
@@ -102,14 +130,18 @@ struct TopicRecorder::Impl {
         batch.swap(queue);
         queued_bytes = 0;
       }
-      std::lock_guard<std::mutex> lock(writer_mutex);
-      for (const Pending& p : batch) {
-        writer->write_message(p.channel, p.sequence, static_cast<std::uint64_t>(p.sample.info.receive_t_ns),
-                              static_cast<std::uint64_t>(p.sample.info.source_t_ns), p.sample.cdr);
+      {
+        std::lock_guard<std::mutex> lock(writer_mutex);
+        for (const Pending& p : batch) {
+          writer->write_message(p.channel, p.sequence, static_cast<std::uint64_t>(p.info.receive_t_ns),
+                                static_cast<std::uint64_t>(p.info.source_t_ns), p.cdr);
+        }
+        file_bytes_written = writer->stats().file_bytes;
       }
-      batch.clear();
       std::lock_guard<std::mutex> qlock(queue_mutex);
-      file_bytes = writer->stats().file_bytes;
+      for (Pending& p : batch) pool.give(std::move(p.cdr));
+      batch.clear();
+      file_bytes = file_bytes_written;
     }
   }
 
@@ -123,7 +155,9 @@ struct TopicRecorder::Impl {
   mutable std::mutex queue_mutex;
   std::condition_variable queue_cv;
   std::deque<Pending> queue;
+  BufferPool pool;  // under queue_mutex
   std::size_t queued_bytes = 0, max_queued_bytes = 0;
+  std::uint64_t file_bytes_written = 0;  // the writer thread's
   std::map<std::uint16_t, std::uint32_t> sequences;
   std::map<std::string, std::uint64_t> counts;
   std::uint64_t dropped = 0, file_bytes = 0;

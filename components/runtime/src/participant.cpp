@@ -522,6 +522,17 @@ std::shared_ptr<detail::ReaderCore> Participant::create_raw_reader(const std::st
   return create_reader(std::move(type), topic, profile, {}, std::move(erased));
 }
 
+std::shared_ptr<detail::ReaderCore> Participant::create_raw_view_reader(
+    const std::string& type_name, bool keyed, const std::string& topic, const std::string& profile,
+    std::function<void(std::span<const std::uint8_t>, const ReceiveInfo&)> handler) {
+  auto type = std::make_unique<RawBytesType>(type_name, keyed);
+  detail::ErasedHandler erased = [h = std::move(handler)](const void* s, const ReceiveInfo& info) {
+    const auto& bytes = static_cast<const RawBytes*>(s)->bytes;
+    h(std::span<const std::uint8_t>(bytes.data(), bytes.size()), info);
+  };
+  return create_reader(std::move(type), topic, profile, {}, std::move(erased));
+}
+
 void Participant::set_source_clock(std::function<std::int64_t()> now_ns) { impl_->source_clock = std::move(now_ns); }
 
 void Participant::set_lockstep_activity(std::function<void()> on_sample_kept) {

@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -128,6 +129,12 @@ class Participant {
   std::shared_ptr<detail::ReaderCore> create_raw_reader(const std::string& type_name, bool keyed,
                                                         const std::string& topic, const std::string& profile,
                                                         std::function<void(const RawSample&)> handler);
+  /// The same without a copy: `cdr` views the reader's own buffer, valid during the call only
+  /// (a recorder copies it once into a buffer it reuses; at 30 MB/s of images and depth maps
+  /// the per-sample allocations of RawSample cost more than the recording itself).
+  std::shared_ptr<detail::ReaderCore> create_raw_view_reader(
+      const std::string& type_name, bool keyed, const std::string& topic, const std::string& profile,
+      std::function<void(std::span<const std::uint8_t> cdr, const ReceiveInfo& info)> handler);
 
   /// Lockstep: the simulated time each written sample is stamped with (a member: its tick + 1 ns;
   /// the coordinator: the step its truth belongs to). Unset: Fast DDS stamps the wall clock.
