@@ -2,7 +2,7 @@
 # link. The intrinsics and distortion come from the front camera's camera_info; the mount
 # T_body_cam must match the sensors config (config/sensors/sim.yaml: 8 cm ahead, 2 cm up, level).
 input: compressed               # compressed (the JPEG video link) or raw
-depth_rate_hz: 15               # keyframe depth + variance for the mapper (every frame at 15 Hz), and on every new keyframe
+depth_rate_hz: 10               # keyframe depth + variance for the mapper (2 of 3 frames), and on every new keyframe: at 15 Hz the mapper and planner load raised camera -> command p95 from 86 to 105-109 ms (docs/results.md)
 input_wait_ms: 100              # a frame waits this long at most for the gyro and vehicle state of its stamp
 vo:
   T_body_cam: {xyz_m: [0.08, 0.0, 0.02]}

@@ -31,9 +31,6 @@ namespace mav::direct_vo {
 
 namespace {
 
-/// A depth map is due this fraction of its period after the last one (stamp jitter; see process).
-constexpr double kDepthDueFraction = 0.9;
-
 struct PendingFrame {
   std::int64_t t_ns = 0;
   cv::Mat image_u8;
@@ -314,13 +311,16 @@ class VoComponent final : public runtime::Component {
       keyframe_t_ns_ = frame.t_ns;
     }
     publish_pose(r);
-    // Due a little early: frame stamps sit on the simulator's 5 ms grid (a 15 Hz camera's frames
-    // are 65 or 70 ms apart), and an exact 1/rate test skipped every 65 ms frame -- the maps
-    // came at 10 Hz where 15 Hz was configured.
-    const auto depth_period_ns = static_cast<std::int64_t>(kDepthDueFraction * 1e9 / options_.depth_rate_hz);
-    const bool depth_due = r.is_new_keyframe || frame.t_ns - last_depth_ns_ >= depth_period_ns;
+    // A rate limiter on a schedule, not on the time since the last map: frame stamps sit on the
+    // simulator's 5 ms grid (a 15 Hz camera's frames are 65 or 70 ms apart), and "1/rate since
+    // the last one" skipped every 65 ms frame (15 Hz configured, 10 Hz came) and can only give
+    // the camera rate divided by an integer. Due a tenth of a period early; the schedule
+    // advances by one period per map and never lags the frame by more than half a period (no
+    // burst after a gap).
+    const auto period_ns = static_cast<std::int64_t>(1e9 / options_.depth_rate_hz);
+    const bool depth_due = r.is_new_keyframe || frame.t_ns >= next_depth_due_ns_ - period_ns / 10;
     if (vo.has_keyframe() && depth_due && r.status != VoStatus::kLost) {
-      last_depth_ns_ = frame.t_ns;
+      next_depth_due_ns_ = std::max(next_depth_due_ns_ + period_ns, frame.t_ns + period_ns / 2);
       publish_depth(vo, r);
     }
   }
@@ -400,7 +400,7 @@ class VoComponent final : public runtime::Component {
   std::int64_t newest_gyro_ns_ = std::numeric_limits<std::int64_t>::min();
   std::int64_t newest_position_ns_ = std::numeric_limits<std::int64_t>::min();
   VoStatus last_status_ = VoStatus::kInitialising, previous_status_ = VoStatus::kInitialising;
-  std::int64_t last_depth_ns_ = std::numeric_limits<std::int64_t>::min() / 2;
+  std::int64_t next_depth_due_ns_ = std::numeric_limits<std::int64_t>::min() / 2;
   std::uint32_t pose_seq_ = 0, depth_seq_ = 0;
   std::uint64_t keyframe_id_seen_ = 0;
   std::int64_t keyframe_t_ns_ = 0;
