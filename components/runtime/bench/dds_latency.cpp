@@ -19,6 +19,7 @@
 
 #include "../src/loopback_transports.hpp"
 #include "../src/qos_profiles.hpp"
+#include "bench_messages.hpp"
 #include "mav_runtime/pubsub.hpp"
 #include "mav_statePubSubTypes.h"
 #include "sensor_msgsPubSubTypes.h"
@@ -54,30 +55,6 @@ class Mailbox {
   std::condition_variable cv_;
   std::uint32_t last_ = 0xFFFFFFFF;
 };
-
-// Accessors for the sequence number carried by each benchmark message.
-void set_seq(sensor_msgs::msg::Image& m, std::uint32_t s) { m.header().stamp().nanosec(s); }
-std::uint32_t get_seq(const sensor_msgs::msg::Image& m) { return m.header().stamp().nanosec(); }
-void set_seq(msg::VehicleState& m, std::uint32_t s) { m.header().seq(s); }
-std::uint32_t get_seq(const msg::VehicleState& m) { return m.header().seq(); }
-
-sensor_msgs::msg::Image make_message(sensor_msgs::msg::Image*) {
-  sensor_msgs::msg::Image m;
-  m.width(640);
-  m.height(480);
-  m.step(640);
-  m.encoding("mono8");
-  m.data().resize(640 * 480);
-  for (std::size_t i = 0; i < m.data().size(); ++i) m.data()[i] = static_cast<std::uint8_t>(i * 31);
-  return m;
-}
-msg::VehicleState make_message(msg::VehicleState*) {
-  msg::VehicleState m;
-  m.vehicle_id("mav1");
-  m.pos_w_m({1, 2, 3});
-  m.valid(true);
-  return m;
-}
 
 LatencyResult summarise(std::vector<double> rtt_us, std::size_t lost) {
   LatencyResult r;

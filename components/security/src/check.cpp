@@ -1,4 +1,5 @@
 #include "mav_security/check.hpp"
+#include "mav_security/documents.hpp"
 
 #include <sys/stat.h>
 
@@ -17,14 +18,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string utc(std::int64_t unix_s) {
-  const std::time_t t = static_cast<std::time_t>(unix_s);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[40];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", &tm);
-  return buf;
-}
+std::string utc(std::int64_t unix_s) { return format_utc(unix_s, "%Y-%m-%d %H:%M:%S UTC"); }
 
 std::string without_cr(std::string s) {
   s.erase(std::remove(s.begin(), s.end(), '\r'), s.end());

@@ -36,14 +36,16 @@ void write_topics(std::ostringstream& x, const char* element, const std::vector<
 
 }  // namespace
 
-std::string format_xml_time(std::int64_t unix_s) {
+std::string format_utc(std::int64_t unix_s, const char* format) {
   const std::time_t t = static_cast<std::time_t>(unix_s);
   std::tm tm{};
   gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
+  char buf[64];
+  std::strftime(buf, sizeof buf, format, &tm);
   return buf;
 }
+
+std::string format_xml_time(std::int64_t unix_s) { return format_utc(unix_s, "%Y-%m-%dT%H:%M:%S"); }
 
 std::string host_subject_name(const std::string& host) { return "CN=mav " + host + ",O=mav"; }
 

@@ -12,10 +12,12 @@
 #include <mutex>
 #include <optional>
 
+#include "bench_messages.hpp"
 #include "mav_planningPubSubTypes.h"
 #include "mav_runtime/pubsub.hpp"
 #include "mav_security/access_table.hpp"
 #include "mav_security/check.hpp"
+#include "mav_security/documents.hpp"
 #include "mav_security/init.hpp"
 #include "mav_security/layout.hpp"
 #include "mav_statePubSubTypes.h"
@@ -33,14 +35,7 @@ struct InitFlags {
   security::SecurityInitOptions options;
 };
 
-std::string utc_date(std::int64_t unix_s) {
-  const std::time_t t = static_cast<std::time_t>(unix_s);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", &tm);
-  return buf;
-}
+std::string utc_date(std::int64_t unix_s) { return security::format_utc(unix_s, "%Y-%m-%d %H:%M UTC"); }
 
 int run_init(const InitFlags& flags) {
   const security::SecurityInitResult r = security::init_security(flags.options);
@@ -152,37 +147,9 @@ struct BenchPair {
   std::unique_ptr<runtime::Participant> vehicle, base_station;
 };
 
-void set_seq(sensor_msgs::msg::Image& m, std::uint32_t s) { m.header().stamp().nanosec(s); }
-std::uint32_t get_seq(const sensor_msgs::msg::Image& m) { return m.header().stamp().nanosec(); }
-void set_seq(msg::VehicleState& m, std::uint32_t s) { m.header().seq(s); }
-std::uint32_t get_seq(const msg::VehicleState& m) { return m.header().seq(); }
-void set_seq(msg::Trajectory& m, std::uint32_t s) { m.header().seq(s); }
-std::uint32_t get_seq(const msg::Trajectory& m) { return m.header().seq(); }
-
-sensor_msgs::msg::Image make_message(sensor_msgs::msg::Image*) {
-  sensor_msgs::msg::Image m;
-  m.width(640);
-  m.height(480);
-  m.step(640);
-  m.encoding("mono8");
-  m.data().resize(640 * 480);
-  for (std::size_t i = 0; i < m.data().size(); ++i) m.data()[i] = static_cast<std::uint8_t>(i * 31);
-  return m;
-}
-msg::VehicleState make_message(msg::VehicleState*) {
-  msg::VehicleState m;
-  m.vehicle_id("mav1");
-  m.pos_w_m({1, 2, 3});
-  m.valid(true);
-  return m;
-}
-msg::Trajectory make_message(msg::Trajectory*) {
-  msg::Trajectory m;
-  m.vehicle_id("mav1");
-  m.library_index(17);
-  m.points().resize(30);  // a 3 s plan at 10 Hz, as the planner sends
-  return m;
-}
+using runtime::bench::get_seq;
+using runtime::bench::make_message;
+using runtime::bench::set_seq;
 
 /// One run: `samples` messages, each written after the previous one arrived.
 template <class PubSubT>

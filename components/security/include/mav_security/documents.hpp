@@ -26,6 +26,8 @@ std::string permissions_xml(const HostAccess& host, const std::string& subject_n
 
 /// "2025-01-31T12:00:00": UTC time as the permissions schema writes it.
 std::string format_xml_time(std::int64_t unix_s);
+/// A Unix time as UTC text with a strftime `format` ("%Y-%m-%d %H:%M UTC" for messages).
+std::string format_utc(std::int64_t unix_s, const char* format);
 
 /// The subject of a host's identity certificate.
 std::string host_subject_name(const std::string& host);
