@@ -114,6 +114,8 @@ int run_replay(const ReplayFlags& flags) {
   std::uint64_t loops = 0;
   std::thread player([&] {
     do {
+      // The timing figures describe the last pass: --loop for hours must not keep every message's.
+      lateness_ms.clear();
       auto cursor = reader.messages(mcap::ReadOrder::kLogTime);
       const auto start = std::chrono::steady_clock::now();
       std::uint64_t t0 = 0;
@@ -157,7 +159,7 @@ int run_replay(const ReplayFlags& flags) {
                                   {"topics", topics},
                                   {"loops", loops},
                                   {"rate", flags.rate},
-                                  {"lateness_ms", {{"p50", pct(0.5)}, {"p95", pct(0.95)}, {"max", pct(1.0)}}},
+                                  {"lateness_ms", {{"p50", pct(0.5)}, {"p95", pct(0.95)}, {"max", pct(1.0)}}},  // last pass
                                   {"issues", issues.size()}};
     std::cout << out.dump(2) << std::endl;
   } else {
