@@ -21,18 +21,21 @@ hosts:
         config: config/sensors/sim.yaml
         restart: on-failure
         max_restarts: 5
+        backoff_s: 0.1
       - name: state_estimator
         component: state_estimator
         config: config/state_estimator/sim.yaml
         args: [--use-sim-time]
         restart: on-failure
         max_restarts: 5
+        backoff_s: 0.1
       - name: controller
         component: controller
         config: config/controller/controller.yaml
         args: [--use-sim-time]
         restart: on-failure
         max_restarts: 5
+        backoff_s: 0.1
   base_station:
     components:
       - name: direct_vo
@@ -41,18 +44,21 @@ hosts:
         args: [--use-sim-time]
         restart: on-failure
         max_restarts: 5
+        backoff_s: 0.1
       - name: mapper
         component: mapper
         config: config/mapper/mapper.yaml
         args: [--use-sim-time]
         restart: on-failure
         max_restarts: 5
+        backoff_s: 0.1
       - name: planner
         component: planner
         config: config/planner/planner.yaml
         args: [--use-sim-time]
         restart: on-failure
         max_restarts: 5
+        backoff_s: 0.1
       - name: monitor
         component: monitor
         config: config/monitor/system.yaml

@@ -13,18 +13,21 @@ hosts:
         args: [--use-sim-time]   # simulated flight; drop for a real airframe
         restart: on-failure
         max_restarts: 5
+        backoff_s: 0.1
       - name: mapper
         component: mapper
         config: config/mapper/mapper.yaml
         args: [--use-sim-time]
         restart: on-failure
         max_restarts: 5
+        backoff_s: 0.1
       - name: planner
         component: planner
         config: config/planner/planner.yaml
         args: [--use-sim-time]
         restart: on-failure
         max_restarts: 5
+        backoff_s: 0.1
       - name: monitor
         component: monitor
         config: config/monitor/base_station.yaml

@@ -14,6 +14,7 @@ hosts:
         config: config/sensors/sim.yaml
         restart: on-failure
         max_restarts: 5
+        backoff_s: 0.1
         backoff_s: 0.5
       - name: state_estimator
         component: state_estimator
@@ -21,6 +22,7 @@ hosts:
         args: [--use-sim-time]
         restart: on-failure
         max_restarts: 5
+        backoff_s: 0.1
         backoff_s: 0.5
       - name: controller
         component: controller
@@ -28,4 +30,5 @@ hosts:
         args: [--use-sim-time]
         restart: on-failure
         max_restarts: 5
+        backoff_s: 0.1
         backoff_s: 0.5

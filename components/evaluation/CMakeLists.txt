@@ -9,11 +9,13 @@ mav_add_library(mav_evaluation_core
     src/charts.cpp
     src/ply_writer.cpp
     src/pipeline_latency.cpp
+    src/fault_plan.cpp
+    src/fault_outcome.cpp
   DEPS mav_config Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs)
 
 if(MAV_BUILD_TESTS)
   mav_add_test(evaluation_test
     SOURCES tests/depth_error_test.cpp tests/trajectory_error_test.cpp tests/charts_test.cpp
-      tests/pipeline_latency_test.cpp
+      tests/pipeline_latency_test.cpp tests/fault_test.cpp
     DEPS mav_evaluation_core LABELS unit)
 endif()

@@ -11,6 +11,7 @@ mav_add_library(mav_state_estimator_core
     src/attitude_filter.cpp
     src/velocity_filter.cpp
     src/state_estimator.cpp
+    src/state_checkpoint.cpp
   DEPS mav_config Eigen3::Eigen opencv_core opencv_imgproc opencv_video)
 
 add_library(mav_state_estimator_eval STATIC eval/src/estimator_eval.cpp)
@@ -27,6 +28,8 @@ if(MAV_BUILD_TESTS)
                LABELS unit TIMEOUT 60)
   mav_add_test(state_estimator_estimator_test SOURCES tests/estimator_test.cpp DEPS mav_state_estimator_core
                LABELS unit TIMEOUT 60)
+  mav_add_test(state_estimator_checkpoint_test SOURCES tests/checkpoint_test.cpp DEPS mav_state_estimator_core
+               LABELS unit TIMEOUT 30)
   mav_add_test(state_estimator_eval_test SOURCES tests/eval_test.cpp DEPS mav_state_estimator_eval
                LABELS unit TIMEOUT 120)
 endif()

@@ -20,6 +20,9 @@ add_executable(mav
   src/eval_imu_command.cpp
   src/eval_vo_command.cpp
   src/eval_wind_command.cpp
+  src/eval_faults_command.cpp
+  src/fault_injector.cpp
+  src/fault_watch.cpp
   src/flight_watch.cpp
   src/fly_command.cpp
   src/mission_command.cpp

@@ -116,6 +116,92 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
+    <!-- sensor_history / imu_history: the vehicle-local sensor streams the state estimator integrates (down camera and
+         altimeter / IMU), kept by the writer for 5 s (250 samples at 50 Hz / 1000 at 200 Hz), reliable and
+         transient-local, so that a restarted state estimator gets what it missed and replays it from its last
+         checkpoint (state_checkpoint.hpp) instead of starting a new frame. Heartbeats at once and every 100 ms,
+         no response delays: the history reaches a new reader within a round trip, not a 3 s default heartbeat. Best-effort volatile readers (the direct VO
+         across the link, the monitor, the recorder) match these writers unchanged and get no history. -->
+    <data_writer profile_name="sensor_history">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>250</depth></historyQos>
+        <resourceLimitsQos><max_samples>250</max_samples><max_instances>1</max_instances><max_samples_per_instance>250</max_samples_per_instance></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <times><initialHeartbeatDelay><sec>0</sec><nanosec>1000000</nanosec></initialHeartbeatDelay><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="sensor_history">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>250</depth></historyQos>
+        <resourceLimitsQos><max_samples>250</max_samples><max_instances>1</max_instances><max_samples_per_instance>250</max_samples_per_instance></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+    <data_writer profile_name="imu_history">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
+        <resourceLimitsQos><max_samples>1000</max_samples><max_instances>1</max_instances><max_samples_per_instance>1000</max_samples_per_instance></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <times><initialHeartbeatDelay><sec>0</sec><nanosec>1000000</nanosec></initialHeartbeatDelay><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="imu_history">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
+        <resourceLimitsQos><max_samples>1000</max_samples><max_instances>1</max_instances><max_samples_per_instance>1000</max_samples_per_instance></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+    <!-- state_history: the vehicle state (200 Hz) kept 5 s like imu_history, for the mapper: it places each depth map
+         at the state of its keyframe's stamp, and a mapper restarted while the vehicle holds (its VO keyframe taken
+         before the mapper came up) would otherwise find no state that old and drop every map. Volatile readers (the
+         controller, the planner) are unchanged. -->
+    <data_writer profile_name="state_history">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
+        <resourceLimitsQos><max_samples>1000</max_samples><max_instances>1</max_instances><max_samples_per_instance>1000</max_samples_per_instance></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+      <times><initialHeartbeatDelay><sec>0</sec><nanosec>1000000</nanosec></initialHeartbeatDelay><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod><nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay></times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="state_history">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1000</depth></historyQos>
+        <resourceLimitsQos><max_samples>1000</max_samples><max_instances>1</max_instances><max_samples_per_instance>1000</max_samples_per_instance></resourceLimitsQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+      </qos>
+      <times><heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay></times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
     <!-- sensor_record: a reader of the sensor streams that must see every sample the transport delivers (recorders, the tests that count samples): still best effort, so it matches the sensor writers, with a deep history (400: the largest Fast DDS allows per instance by default, 2 s of IMU) so a reader thread descheduled on a loaded machine loses nothing it was sent. -->
     <data_reader profile_name="sensor_record">
       <topic><historyQos><kind>KEEP_LAST</kind><depth>400</depth></historyQos></topic>

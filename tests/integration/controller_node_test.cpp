@@ -75,7 +75,7 @@ TEST(ControllerNode, TracksRefusesBadTrajectoriesAndFailsSafe) {
         }
       });
   auto state_pub = runtime::make_publisher<msg::VehicleStatePubSubType>(
-      participant, runtime::topic_name("mav1", runtime::Stream::kState), "state");
+      participant, runtime::topic_name("mav1", runtime::Stream::kState), "state_history");  // as the estimator publishes it
   auto trajectory_pub = runtime::make_publisher<msg::TrajectoryPubSubType>(
       participant, runtime::topic_name("mav1", runtime::Stream::kTrajectory), "command");
 

@@ -39,8 +39,9 @@ TEST(DirectVoNode, TracksARecordedFlightWithMetricScaleAndPublishesDepth) {
   std::vector<msg::VoPose> poses;
   std::size_t depth_maps = 0, depth_valid_pixels = 0, depth_bad_variance = 0;
   std::uint64_t vo_rejected = 0;
+  std::string vo_counters;  // the VO's last heartbeat, for failure messages
   auto state_pub = runtime::make_publisher<msg::VehicleStatePubSubType>(
-      participant, runtime::topic_name("mav1", runtime::Stream::kState), "state");
+      participant, runtime::topic_name("mav1", runtime::Stream::kState), "state_history");  // as the estimator publishes it
   // The "state estimator": on every IMU sample, the recorded body position at its stamp.
   std::size_t truth_index = 0;
   auto imu_sub = runtime::make_subscriber<sensor_msgs::msg::ImuPubSubType>(
@@ -80,8 +81,10 @@ TEST(DirectVoNode, TracksARecordedFlightWithMetricScaleAndPublishesDepth) {
       [&](const msg::Heartbeat& hb, const runtime::ReceiveInfo&) {
         if (hb.component_name() != "direct_vo") return;
         std::lock_guard<std::mutex> lock(mutex);
+        vo_counters.clear();
         for (const auto& c : hb.counters()) {
           if (c.name() == "frames.rejected_by_vo") vo_rejected = c.value();
+          if (c.value() != 0) vo_counters += c.name() + " " + std::to_string(c.value()) + "; ";
         }
       });
   auto bad_frame_pub = runtime::make_publisher<sensor_msgs::msg::ImagePubSubType>(
@@ -111,6 +114,14 @@ TEST(DirectVoNode, TracksARecordedFlightWithMetricScaleAndPublishesDepth) {
   }
   // The playback ends after 6 s; the sensors process exits on its own.
   EXPECT_TRUE(test::wait_until([&] { return sensors.finished(); }, std::chrono::seconds(40)));
+  // On a loaded machine every bad frame above can lose that race; with no good frame left to
+  // replace them, these reach the VO for certain (a newer stamp than the last good frame).
+  bad.header().stamp().sec(60);
+  for (int i = 0; i < 3; ++i) {
+    bad.header().stamp().nanosec(static_cast<std::uint32_t>(i) * 100'000'000u);
+    bad_frame_pub.publish(bad);
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  }
   std::this_thread::sleep_for(std::chrono::milliseconds(800));
   EXPECT_EQ(vo.stop(), 0) << test::slurp(dir + "/vo.log");
   const std::string vo_log = test::slurp(dir + "/vo.log");
@@ -160,6 +171,6 @@ TEST(DirectVoNode, TracksARecordedFlightWithMetricScaleAndPublishesDepth) {
   EXPECT_GT(depth_maps, 5u);
   EXPECT_GT(depth_valid_pixels, 10000u);
   EXPECT_EQ(depth_bad_variance, 0u);
-  EXPECT_GE(vo_rejected, 1u) << vo_log;
+  EXPECT_GE(vo_rejected, 1u) << vo_counters << "\n" << vo_log;
   EXPECT_NE(vo_log.find("refused by the VO"), std::string::npos) << vo_log;
 }

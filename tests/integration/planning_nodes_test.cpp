@@ -124,7 +124,7 @@ TEST(PlanningNodes, MapPlanAroundATrunkRefuseBadInputStopAtAWall) {
         seen.octomap_bytes = m.data().size();
       });
   auto state_pub = runtime::make_publisher<msg::VehicleStatePubSubType>(
-      participant, runtime::topic_name("mav1", runtime::Stream::kState), "state");
+      participant, runtime::topic_name("mav1", runtime::Stream::kState), "state_history");  // as the estimator publishes it
   auto depth_pub = runtime::make_publisher<msg::DepthMapPubSubType>(
       participant, runtime::topic_name("mav1", runtime::Stream::kDepthMap), "bulk");
   auto info_pub = runtime::make_publisher<sensor_msgs::msg::CameraInfoPubSubType>(

@@ -128,7 +128,7 @@ std::vector<ProcessSpec> plan_launch(const DeployFile& deploy, const std::vector
       }
     }
     for (const auto& c : host.components) {
-      out.push_back(ProcessSpec{c.name, standard_args(deploy, host, c, overrides), c.env, c.restart});
+      out.push_back(ProcessSpec{c.name, standard_args(deploy, host, c, overrides), c.env, c.restart, host.name});
     }
   }
   return out;

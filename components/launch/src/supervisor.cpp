@@ -15,6 +15,8 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
@@ -82,6 +84,8 @@ struct Supervisor::Impl {
   int wake_fds[2] = {-1, -1};  ///< request_stop() writes a byte here
   std::atomic<bool> stop_requested{false};
   bool ran = false;
+  std::mutex injections_mutex;
+  std::vector<std::pair<std::string, int>> injections;  ///< (process name, signal) not yet sent
 
   bool stopping = false;
   std::vector<std::size_t> stop_queue;           ///< slots still to get their SIGTERM, next first
@@ -272,6 +276,29 @@ struct Supervisor::Impl {
     }
   }
 
+  void send_injections() {
+    std::vector<std::pair<std::string, int>> due;
+    {
+      std::lock_guard<std::mutex> lock(injections_mutex);
+      due.swap(injections);
+    }
+    for (const auto& [name, signo] : due) {
+      if (stopping) {
+        log("fault: " + std::string(::strsignal(signo)) + " to " + name + " not sent (stopping)");
+        continue;
+      }
+      bool sent = false;
+      for (auto& s : slots) {
+        if (s.spec.name != name || !s.running()) continue;
+        log("fault: sending signal " + std::to_string(signo) + " (" + ::strsignal(signo) + ") to " + name + " (pid " +
+            std::to_string(s.pid) + ")");
+        signal_group(s, signo);
+        sent = true;
+      }
+      if (!sent) log("fault: signal " + std::to_string(signo) + " to " + name + " not sent: no such process running");
+    }
+  }
+
   bool anything_left() const {
     return std::any_of(slots.begin(), slots.end(), [](const Slot& s) { return s.running() || s.restart_at; });
   }
@@ -335,7 +362,8 @@ struct Supervisor::Impl {
         char drain[64];
         while (::read(wake_fds[0], drain, sizeof drain) > 0) {
         }
-        begin_stop("stop requested");
+        send_injections();
+        if (stop_requested) begin_stop("stop requested");
       }
       if (signals) {
         while (const int signo = signals->take()) {
@@ -399,6 +427,15 @@ int Supervisor::run() { return impl_->run(); }
 
 void Supervisor::request_stop() {
   impl_->stop_requested = true;
+  const char byte = 1;
+  [[maybe_unused]] const ssize_t n = ::write(impl_->wake_fds[1], &byte, 1);
+}
+
+void Supervisor::inject_signal(const std::string& name, int signo) {
+  {
+    std::lock_guard<std::mutex> lock(impl_->injections_mutex);
+    impl_->injections.emplace_back(name, signo);
+  }
   const char byte = 1;
   [[maybe_unused]] const ssize_t n = ::write(impl_->wake_fds[1], &byte, 1);
 }

@@ -181,7 +181,7 @@ TEST(LaunchPlan, ShellQuoting) {
   EXPECT_EQ(mav::launch::shell_quote("it's"), "'it'\\''s'");
   EXPECT_EQ(mav::launch::shell_quote("$HOME"), "'$HOME'");
 
-  ProcessSpec p{"x", {"/bin/mav_x", "--name", "two words"}, {{"MAV_LOG", "debug level"}}, {}};
+  ProcessSpec p{"x", {"/bin/mav_x", "--name", "two words"}, {{"MAV_LOG", "debug level"}}, {}, ""};
   EXPECT_EQ(mav::launch::command_line(p), "env 'MAV_LOG=debug level' /bin/mav_x --name 'two words'");
   p.env.clear();
   EXPECT_EQ(mav::launch::command_line(p), "/bin/mav_x --name 'two words'");

@@ -15,7 +15,7 @@ namespace mav::launch::testing {
 inline ProcessSpec child_spec(const std::string& name, std::vector<std::string> args, RestartSpec restart = {}) {
   std::vector<std::string> argv{MAV_LAUNCH_TEST_CHILD};
   argv.insert(argv.end(), args.begin(), args.end());
-  return ProcessSpec{name, std::move(argv), {}, restart};
+  return ProcessSpec{name, std::move(argv), {}, restart, ""};
 }
 
 class SupervisorHarness {
@@ -92,6 +92,7 @@ class SupervisorHarness {
   }
 
   const Supervisor& supervisor() const { return supervisor_; }
+  Supervisor& supervisor_mut() { return supervisor_; }
 
  private:
   bool contains(const std::string& text) const {

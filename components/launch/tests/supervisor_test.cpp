@@ -13,6 +13,7 @@
 #include <cerrno>
 #include <chrono>
 #include <string>
+#include <thread>
 #include <vector>
 
 using mav::launch::RestartPolicy;
@@ -133,6 +134,40 @@ TEST(Supervisor, RestartsACrashingChildWithDoublingBackoff) {
   EXPECT_FALSE(results[0].gave_up);
 }
 
+TEST(Supervisor, AnInjectedKillIsRestartedByPolicyAndAStopIsResumed) {
+  SupervisorHarness h({child_spec("victim", {}, on_failure(3, 0.05)), child_spec("bystander", {})}, quiet());
+  ASSERT_TRUE(h.wait_for("[victim] ready")) << h.dump();
+  ASSERT_TRUE(h.wait_for("[bystander] ready")) << h.dump();
+  const pid_t first = h.pid_of("victim");
+  h.supervisor_mut().inject_signal("victim", SIGKILL);
+  ASSERT_TRUE(h.wait_for("[launch] victim killed by signal 9, restart 1/3 in 0.05 s")) << h.dump();
+  ASSERT_TRUE(h.wait_for("fault: sending signal 9")) << h.dump();
+  // The restart prints "ready" a second time, from a new pid.
+  const auto t0 = Clock::now();
+  while (h.count("[victim] ready") < 2 && Clock::now() - t0 < std::chrono::seconds(3)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_EQ(h.count("[victim] ready"), 2u) << h.dump();
+  EXPECT_NE(h.pid_of("victim"), first);
+
+  // A stall: stopped, then continued; neither is an exit, so nothing restarts.
+  const pid_t second = h.pid_of("victim");
+  h.supervisor_mut().inject_signal("victim", SIGSTOP);
+  ASSERT_TRUE(h.wait_for("fault: sending signal 19")) << h.dump();
+  h.supervisor_mut().inject_signal("victim", SIGCONT);
+  ASSERT_TRUE(h.wait_for("fault: sending signal 18")) << h.dump();
+  h.supervisor_mut().inject_signal("nobody", SIGKILL);
+  ASSERT_TRUE(h.wait_for("fault: signal 9 to nobody not sent: no such process running")) << h.dump();
+  EXPECT_EQ(h.pid_of("victim"), second);
+  EXPECT_EQ(h.count("[launch] started bystander"), 1u);
+
+  EXPECT_EQ(h.stop(), 0) << h.dump();  // a killed-and-restarted process ends cleanly on the stop
+  const auto& r = h.supervisor().results();
+  EXPECT_EQ(r[0].starts, 2);
+  EXPECT_EQ(r[0].restarts, 1);
+  EXPECT_TRUE(r[0].clean);
+}
+
 TEST(Supervisor, GivesUpByPolicyAndKeepsTheOthersRunning) {
   SupervisorHarness h({child_spec("doomed", {"--exit", "1"}, on_failure(2, 0.05, 0.06)),
                        child_spec("oneshot", {"--exit", "3"}),  // restart: never
@@ -193,7 +228,7 @@ TEST(Supervisor, StopsByItselfAfterTheDuration) {
 }
 
 TEST(Supervisor, AnExecFailureIsReportedAndCountsAsAFailedRun) {
-  SupervisorHarness h({{"ghost", {"/nonexistent/mav_ghost"}, {}, on_failure(1, 0.01)}}, quiet());
+  SupervisorHarness h({{"ghost", {"/nonexistent/mav_ghost"}, {}, on_failure(1, 0.01), ""}}, quiet());
   EXPECT_EQ(h.wait_done(), 1) << h.dump();
   EXPECT_EQ(h.count("[launch] ghost failed to start: cannot execute /nonexistent/mav_ghost: No such file"), 2u)
       << h.dump();

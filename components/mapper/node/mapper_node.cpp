@@ -117,7 +117,7 @@ class MapperComponent final : public runtime::Component {
         },
         [](const sensor_msgs::msg::CameraInfo& m) { return runtime::check_camera_info(m); });
     states_ = runtime::make_subscriber<msg::VehicleStatePubSubType>(
-        p, ctx_.topic(runtime::Stream::kState), "state",
+        p, ctx_.topic(runtime::Stream::kState), "state_history",
         [this](const msg::VehicleState& m, const runtime::ReceiveInfo&) { on_state(m); },
         [this](const msg::VehicleState& m) -> std::optional<std::string> {
           if (m.vehicle_id() != ctx_.vehicle_id) return "state of vehicle '" + m.vehicle_id() + "'";

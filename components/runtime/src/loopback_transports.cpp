@@ -60,6 +60,47 @@ std::shared_ptr<rtps::UDPv4TransportDescriptor> profile_udp(const eprosima::fast
   return nullptr;
 }
 
+/// A participant id of `domain_id` that no participant of this machine used recently: the next
+/// one after the last handed out (a counter file per domain, read and written under the caller's
+/// PortProbeLock) whose shared-memory ports do not exist, wrapping at the port formula's limit;
+/// -1 (Fast DDS picks) when every id has ports. Why not Fast DDS's own choice, the lowest id
+/// whose port it can lock: a SIGKILLed participant leaves its ports behind, Fast DDS 2.9 gives a
+/// restarted process the same id, recreates the port segment under the same name, and every live
+/// writer keeps pushing into the old, unlinked one it still has mapped — the restarted process
+/// discovers everyone and receives nothing, for good (eProsima/Fast-DDS issues 2811, 5053;
+/// measured here: a restarted `sensors` got 0 of 20,000 ground-truth samples). Nor "the lowest id
+/// without port files": a dead id's files can vanish while live peers still have its old segment
+/// mapped (measured: four base-station processes restarted together formed a group of their own).
+constexpr int kShmParticipantIds = 120;  // ids handed out in turn; the port formula allows ~120 per domain
+
+int fresh_shm_participant_id(int domain_id, const eprosima::fastdds::dds::DomainParticipantQos& qos) {
+  const auto& port = qos.wire_protocol().port;
+  const RtpsPortParameters p{port.portBase, port.domainIDGain, port.participantIDGain, port.offsetd1, port.offsetd3};
+  int limit = 0;  // ids whose ports fit in 16 bits
+  while (limit < kShmParticipantIds && user_unicast_port(domain_id, limit, p) <= 65535) ++limit;
+  if (limit == 0) return -1;
+  const auto counter_path =
+      std::filesystem::temp_directory_path() / ("mav_dds_shm_ids_domain" + std::to_string(domain_id));
+  int next = 0;
+  if (FILE* f = std::fopen(counter_path.c_str(), "r")) {
+    if (std::fscanf(f, "%d", &next) != 1) next = 0;
+    std::fclose(f);
+  }
+  const auto exists = [](std::uint32_t n) {
+    return std::filesystem::exists("/dev/shm/fastrtps_port" + std::to_string(n));
+  };
+  for (int k = 0; k < limit; ++k) {
+    const int id = ((next % limit) + limit + k) % limit;
+    if (exists(metatraffic_unicast_port(domain_id, id, p)) || exists(user_unicast_port(domain_id, id, p))) continue;
+    if (FILE* f = std::fopen(counter_path.c_str(), "w")) {
+      std::fprintf(f, "%d\n", id + 1);
+      std::fclose(f);
+    }
+    return id;
+  }
+  return -1;
+}
+
 /// True when `port` on 127.0.0.1 can be bound now with a socket of `type` (SOCK_STREAM/SOCK_DGRAM).
 bool port_free(int type, int port) {
   const int fd = ::socket(AF_INET, type, 0);
@@ -181,11 +222,20 @@ std::unique_ptr<PortProbeLock> apply_transport(const TransportRequest& request,
     case Transport::kProfile:
       return nullptr;
     case Transport::kShm: {
+      // The lock keeps the chosen id ours until Fast DDS has opened its ports.
+      auto lock = std::make_unique<PortProbeLock>(domain_id);
+      qos.wire_protocol().participant_id = fresh_shm_participant_id(domain_id, qos);
+      // Discovery by unicast UDP on 127.0.0.1, user data over shared memory (Fast DDS uses it for
+      // every peer on this host when both are there). Not SHM discovery: every SIGKILLed
+      // participant stays a listener of the domain's shared discovery port for good, and after a
+      // few (measured: 5 kills of one component) a new participant's announcements reach no one.
+      auto udp = loopback_udp(qos, kShmParticipantIds);
+      qos.wire_protocol().default_unicast_locator_list.clear();  // each transport's own: SHM and UDP
       qos.transport().use_builtin_transports = false;
       auto shm = std::make_shared<rtps::SharedMemTransportDescriptor>();
       shm->segment_size(kShmSegmentBytes);
-      qos.transport().user_transports = {shm};
-      return nullptr;
+      qos.transport().user_transports = {shm, udp};
+      return lock;
     }
     case Transport::kUdp: {
       auto udp = loopback_udp(qos, 32);  // up to 32 participants per domain on this host

@@ -42,7 +42,7 @@ class EurocBackend final : public runtime::Component {
     info_pub_ = runtime::make_publisher<sensor_msgs::msg::CameraInfoPubSubType>(
         ctx_.participant, ctx_.topic(runtime::Stream::kFrontCameraInfo), "latched");
     imu_pub_ = runtime::make_publisher<sensor_msgs::msg::ImuPubSubType>(ctx_.participant,
-                                                                         ctx_.topic(runtime::Stream::kImu), "sensor");
+                                                                         ctx_.topic(runtime::Stream::kImu), "imu_history");
     const auto& frames = tum_ ? tum_->frames() : dataset_->frames();
     const std::size_t imu_count = tum_ ? 0 : dataset_->imu().size();
     ctx_.log.info() << "playing " << (tum_ ? "TUM RGB-D " : "EuRoC ") << options_.dataset_dir << ": " << frames.size()

@@ -67,11 +67,11 @@ class SimBackend final : public runtime::Component {
       jpeg_pub_ = VideoPublisher(p, ctx_.topic(Stream::kFrontCompressed), options_.video_fec, options_.fec);
     }
     info_pub_ = runtime::make_publisher<sensor_msgs::msg::CameraInfoPubSubType>(p, ctx_.topic(Stream::kFrontCameraInfo), "latched");
-    down_pub_ = runtime::make_publisher<sensor_msgs::msg::ImagePubSubType>(p, ctx_.topic(Stream::kDownImage), "sensor");
+    down_pub_ = runtime::make_publisher<sensor_msgs::msg::ImagePubSubType>(p, ctx_.topic(Stream::kDownImage), "sensor_history");
     down_info_pub_ = runtime::make_publisher<sensor_msgs::msg::CameraInfoPubSubType>(p, ctx_.topic(Stream::kDownCameraInfo), "latched");
     depth_pub_ = runtime::make_publisher<sensor_msgs::msg::ImagePubSubType>(p, ctx_.topic(Stream::kTrueDepth), "bulk");
-    imu_pub_ = runtime::make_publisher<sensor_msgs::msg::ImuPubSubType>(p, ctx_.topic(Stream::kImu), "sensor");
-    range_pub_ = runtime::make_publisher<sensor_msgs::msg::RangePubSubType>(p, ctx_.topic(Stream::kRange), "sensor");
+    imu_pub_ = runtime::make_publisher<sensor_msgs::msg::ImuPubSubType>(p, ctx_.topic(Stream::kImu), "imu_history");
+    range_pub_ = runtime::make_publisher<sensor_msgs::msg::RangePubSubType>(p, ctx_.topic(Stream::kRange), "sensor_history");
     truth_sub_ = runtime::make_subscriber<msg::GroundTruthPubSubType>(
         p, ctx_.topic(Stream::kGroundTruth), "truth",
         [this](const msg::GroundTruth& gt, const runtime::ReceiveInfo&) { on_truth(gt); },

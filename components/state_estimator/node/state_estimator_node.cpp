@@ -3,7 +3,16 @@
 // (>= 100 Hz, for the controller), and nav_msgs/Odometry for ROS 2 tools. The three input topics
 // are merged into one time order (the estimator's requirement) by a small reorder queue paced by
 // the IMU; every refused input is counted and logged, and the node keeps running.
+//
+// Restarts (issue 9): the estimate is checkpointed (state_checkpoint.hpp) and the sensors keep 5 s
+// of their streams (transient-local "sensor_history"/"imu_history"). A new instance gathers what
+// it gets for catch_up_wait_s, starts from the checkpoint when the inputs reach it, replays
+// everything newer in one time order without publishing, and publishes the present state: the
+// world frame stays the one everything downstream flies in.
+#include <array>
+#include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -14,6 +23,7 @@
 #include "mav_runtime/component.hpp"
 #include "mav_runtime/pubsub.hpp"
 #include "mav_runtime/validators.hpp"
+#include "mav_state_estimator/state_checkpoint.hpp"
 #include "mav_state_estimator/state_estimator.hpp"
 #include "mav_statePubSubTypes.h"
 #include "nav_msgsPubSubTypes.h"
@@ -23,7 +33,10 @@ namespace mav::state_estimator {
 
 namespace {
 
-using Input = std::variant<RangeInput, FrameInput>;
+using Input = std::variant<ImuInput, RangeInput, FrameInput>;
+/// Queue order: stamp, then the IMU first at equal stamps (the estimator's requirement).
+using QueueKey = std::pair<std::int64_t, int>;
+constexpr int kImuFirst = 0, kAfterImu = 1;
 
 msg::VehicleState to_msg(const VehicleStateEstimate& s, const std::string& vehicle, std::uint32_t seq) {
   msg::VehicleState m;
@@ -86,13 +99,31 @@ class EstimatorComponent final : public runtime::Component {
         waiting_for_camera_info_(ctx.counters.get("inputs.waiting_for_camera_info")),
         reorder_dropped_(ctx.counters.get("inputs.reorder_dropped")),
         estimator_rejected_(ctx.counters.get("inputs.rejected_by_estimator")),
-        frames_ignored_(ctx.counters.get("frames.ignored")) {
+        frames_ignored_(ctx.counters.get("frames.ignored")),
+        late_history_(ctx.counters.get("inputs.history_after_replay")) {
     options_.estimator.validate();
   }
 
   void start() override {
     auto& p = ctx_.participant;
-    state_pub_ = runtime::make_publisher<msg::VehicleStatePubSubType>(p, ctx_.topic(runtime::Stream::kState), "state");
+    checkpoint_path_ = options_.checkpoint_file == "auto"
+                           ? (std::filesystem::temp_directory_path() /
+                              ("mav_state_estimator_" + ctx_.vehicle_id + "_domain" +
+                               std::to_string(p.options().domain_id) + ".checkpoint"))
+                                 .string()
+                           : options_.checkpoint_file;
+    if (!checkpoint_path_.empty()) {
+      try {
+        restore_ = read_checkpoint(checkpoint_path_);
+        if (restore_) {
+          ctx_.log.info() << "checkpoint " << checkpoint_path_ << " at t = " << 1e-9 * static_cast<double>(restore_->t_ns)
+                          << " s: resuming from it if the sensors' history reaches it";
+        }
+      } catch (const std::runtime_error& e) {
+        ctx_.log.warn() << e.what() << "; starting a new frame";
+      }
+    }
+    state_pub_ = runtime::make_publisher<msg::VehicleStatePubSubType>(p, ctx_.topic(runtime::Stream::kState), "state_history");
     if (options_.publish_odometry) {
       odom_pub_ = runtime::make_publisher<nav_msgs::msg::OdometryPubSubType>(p, ctx_.topic(runtime::Stream::kOdometry),
                                                                              "state");
@@ -102,18 +133,18 @@ class EstimatorComponent final : public runtime::Component {
         [this](const sensor_msgs::msg::CameraInfo& m, const runtime::ReceiveInfo&) { on_camera_info(m); },
         [](const sensor_msgs::msg::CameraInfo& m) { return runtime::check_camera_info(m); });
     imu_ = runtime::make_subscriber<sensor_msgs::msg::ImuPubSubType>(
-        p, ctx_.topic(runtime::Stream::kImu), "sensor",
+        p, ctx_.topic(runtime::Stream::kImu), "imu_history",
         [this](const sensor_msgs::msg::Imu& m, const runtime::ReceiveInfo&) { on_imu(msgconv::to_imu_reading(m)); },
         [](const sensor_msgs::msg::Imu& m) { return runtime::check_imu(m); });
     range_ = runtime::make_subscriber<sensor_msgs::msg::RangePubSubType>(
-        p, ctx_.topic(runtime::Stream::kRange), "sensor",
+        p, ctx_.topic(runtime::Stream::kRange), "sensor_history",
         [this](const sensor_msgs::msg::Range& m, const runtime::ReceiveInfo&) {
           const msgconv::RangeReading r = msgconv::to_range_reading(m);
           enqueue(r.t_ns, RangeInput{r.t_ns, r.range_m});
         },
         [](const sensor_msgs::msg::Range& m) { return runtime::check_range(m); });
     images_ = runtime::make_subscriber<sensor_msgs::msg::ImagePubSubType>(
-        p, ctx_.topic(runtime::Stream::kDownImage), "sensor",
+        p, ctx_.topic(runtime::Stream::kDownImage), "sensor_history",
         [this](const sensor_msgs::msg::Image& m, const runtime::ReceiveInfo&) {
           msgconv::ImageResult image = msgconv::to_gray_or_float(m);
           if (!image.ok() || image.image.type() != CV_8UC1) {
@@ -132,6 +163,11 @@ class EstimatorComponent final : public runtime::Component {
     range_.reset();
     imu_.reset();
     camera_info_.reset();
+    // A clean stop ends the flight's frame: the next start is a new flight, not a restart.
+    if (!checkpoint_path_.empty()) {
+      std::error_code ec;
+      std::filesystem::remove(checkpoint_path_, ec);
+    }
   }
 
   runtime::Health health() const override {
@@ -169,6 +205,8 @@ class EstimatorComponent final : public runtime::Component {
     cam.cy_px = model->cy_px;
     estimator_ = std::make_unique<StateEstimator>(options_.estimator);
     queue_.clear();
+    catching_up_ = true;
+    catch_up_deadline_.reset();
     ctx_.log.info() << "down camera " << cam.width_px << "x" << cam.height_px << ", fx " << cam.fx_px
                     << " px: estimator (re)started";
   }
@@ -177,6 +215,14 @@ class EstimatorComponent final : public runtime::Component {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!estimator_) {
       ++waiting_for_camera_info_;
+      return;
+    }
+    if (catching_up_) {
+      gather({r.t_ns, kImuFirst}, ImuInput{r.t_ns, r.gyro_radps, r.accel_mps2});
+      return;
+    }
+    if (r.t_ns <= replayed_up_to_ns_) {
+      ++late_history_;
       return;
     }
     last_imu_t_ns_ = std::max(last_imu_t_ns_, r.t_ns);
@@ -195,7 +241,15 @@ class EstimatorComponent final : public runtime::Component {
       ++waiting_for_camera_info_;
       return;
     }
-    queue_.emplace(t_ns, std::move(input));
+    if (catching_up_) {
+      gather({t_ns, kAfterImu}, std::move(input));
+      return;
+    }
+    if (t_ns <= replayed_up_to_ns_) {
+      ++late_history_;  // the rest of a history burst after the replay ended: already past
+      return;
+    }
+    queue_.emplace(QueueKey{t_ns, kAfterImu}, std::move(input));
     if (queue_.size() > options_.reorder_capacity) {
       queue_.erase(queue_.begin());  // the IMU has stopped: keep the newest
       ++reorder_dropped_;
@@ -203,19 +257,114 @@ class EstimatorComponent final : public runtime::Component {
     drain(last_imu_t_ns_);
   }
 
-  /// Feeds every waiting input the IMU has reached, in stamp order (IMU first at equal stamps).
-  void drain(std::int64_t up_to_ns) {
-    while (!queue_.empty() && queue_.begin()->first <= up_to_ns) {
+  /// Start-up: everything waits (the history's bursts come in any order) until catch_up_wait_s
+  /// after the first input; then the checkpoint, if the inputs reach it, and one replay.
+  void gather(QueueKey key, Input input) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!catch_up_deadline_) {
+      first_input_at_ = now;
+      // Lockstep never restarts a component, and a wall-clock wait would make the flight depend on
+      // the machine's speed: no gathering there.
+      const double wait_s = ctx_.lockstep ? 0.0 : restore_ ? options_.checkpoint_max_wait_s : options_.catch_up_wait_s;
+      catch_up_deadline_ = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                     std::chrono::duration<double>(wait_s));
+    }
+    queue_.emplace(key, std::move(input));
+    const int kind = std::holds_alternative<ImuInput>(queue_.find(key)->second)     ? 0
+                     : std::holds_alternative<RangeInput>(queue_.find(key)->second) ? 1
+                                                                                     : 2;
+    oldest_ns_[kind] = std::min(oldest_ns_[kind], key.first);
+    newest_ns_[kind] = std::max(newest_ns_[kind], key.first);
+    // With a checkpoint, wait (up to checkpoint_max_wait_s) until the history of every stream
+    // spans it — back to its stamp (the camera and altimeter to a period after) and on past it —
+    // then 0.1 s more for the rest of the bursts.
+    if (restore_ && !history_spans_checkpoint_) {
+      const std::int64_t t = restore_->t_ns;
+      history_spans_checkpoint_ = oldest_ns_[0] <= t && oldest_ns_[1] <= t + 100'000'000 &&
+                                  oldest_ns_[2] <= t + 40'000'000 && newest_ns_[0] > t && newest_ns_[1] > t &&
+                                  newest_ns_[2] > t && covered_since(t);
+      if (history_spans_checkpoint_) {
+        catch_up_deadline_ = std::min(*catch_up_deadline_, now + std::chrono::milliseconds(100));
+      }
+    }
+    if (now >= *catch_up_deadline_) finish_catch_up();
+  }
+
+  /// No hole in the gathered inputs from `t_ns` on: live samples arrive at once, the history
+  /// after them, so the newest stamp alone says nothing. Holes: > 2.5 periods of the IMU (200
+  /// Hz), the altimeter (20 Hz), the down camera (50 Hz).
+  bool covered_since(std::int64_t t_ns) const {
+    constexpr std::array<std::int64_t, 3> kMaxHoleNs{12'500'000, 125'000'000, 50'000'000};
+    std::array<std::int64_t, 3> last{t_ns, t_ns, t_ns};
+    for (auto it = queue_.lower_bound(QueueKey{t_ns, kImuFirst}); it != queue_.end(); ++it) {
+      const int kind = std::holds_alternative<ImuInput>(it->second) ? 0 : std::holds_alternative<RangeInput>(it->second) ? 1 : 2;
+      if (it->first.first - last[kind] > kMaxHoleNs[kind]) return false;
+      last[kind] = it->first.first;
+    }
+    return true;
+  }
+
+  void finish_catch_up() {
+    catching_up_ = false;
+    const std::int64_t first = queue_.begin()->first.first, last = queue_.rbegin()->first.first;
+    if (restore_) {
+      const StateCheckpoint c = *restore_;
+      restore_.reset();
+      if (last >= c.t_ns && last - c.t_ns <= static_cast<std::int64_t>(options_.checkpoint_max_age_s * 1e9)) {
+        InitialState init;
+        init.q_world_body = c.q_world_body;
+        init.pos_w_m = c.pos_w_m;
+        init.vel_w_mps = c.vel_w_mps;
+        estimator_->initialize(init);
+        queue_.erase(queue_.begin(), queue_.lower_bound(QueueKey{c.t_ns + 1, kImuFirst}));
+        ctx_.log.info() << "resumed after " << std::chrono::duration<double>(std::chrono::steady_clock::now() - first_input_at_).count()
+                        << " s of gathering from the checkpoint at t = " << 1e-9 * static_cast<double>(c.t_ns) << " s, position ("
+                        << c.pos_w_m.x() << ", " << c.pos_w_m.y() << ") m; replaying " << queue_.size()
+                        << " inputs up to t = " << 1e-9 * static_cast<double>(last) << " s"
+                        << (first > c.t_ns ? " (the history starts " + std::to_string(1e-9 * double(first - c.t_ns)) +
+                                                 " s after it: a gap)"
+                                           : "");
+      } else {
+        ctx_.log.warn() << "checkpoint at t = " << 1e-9 * static_cast<double>(c.t_ns)
+                        << " s not used: the inputs end at t = " << 1e-9 * static_cast<double>(last)
+                        << " s (another flight, or older than " << options_.checkpoint_max_age_s
+                        << " s); starting a new frame";
+      }
+    }
+    // One replay in time order; only the present state is published (a burst of old states
+    // would be stale for the controller).
+    replaying_ = true;
+    if (!queue_.empty()) replayed_up_to_ns_ = queue_.rbegin()->first.first;
+    while (!queue_.empty()) {
       Input input = std::move(queue_.begin()->second);
       queue_.erase(queue_.begin());
-      if (auto* range = std::get_if<RangeInput>(&input)) {
-        note(estimator_->on_range(*range), "range");
-      } else {
-        const InputResult result = estimator_->on_frame(std::get<FrameInput>(input));
-        note(result, "frame");
-        if (result.status == InputStatus::kIgnored) ++frames_ignored_;
-        if (result.state) publish(*result.state);
-      }
+      feed(input);
+    }
+    replaying_ = false;
+    const VehicleStateEstimate s = estimator_->state();
+    if (s.valid) publish(s);
+  }
+
+  void feed(Input& input) {
+    if (auto* imu = std::get_if<ImuInput>(&input)) {
+      last_imu_t_ns_ = std::max(last_imu_t_ns_, imu->t_ns);
+      note(estimator_->on_imu(*imu), "imu");
+    } else if (auto* range = std::get_if<RangeInput>(&input)) {
+      note(estimator_->on_range(*range), "range");
+    } else {
+      const InputResult result = estimator_->on_frame(std::get<FrameInput>(input));
+      note(result, "frame");
+      if (result.status == InputStatus::kIgnored) ++frames_ignored_;
+      if (result.state) publish(*result.state);
+    }
+  }
+
+  /// Feeds every waiting input the IMU has reached, in stamp order (IMU first at equal stamps).
+  void drain(std::int64_t up_to_ns) {
+    while (!queue_.empty() && queue_.begin()->first.first <= up_to_ns) {
+      Input input = std::move(queue_.begin()->second);
+      queue_.erase(queue_.begin());
+      feed(input);
     }
   }
 
@@ -226,6 +375,17 @@ class EstimatorComponent final : public runtime::Component {
   }
 
   void publish(const VehicleStateEstimate& s) {
+    if (replaying_) return;
+    if (!checkpoint_path_.empty() && s.valid && s.source == StateSource::kCameraUpdate &&
+        s.t_ns - last_checkpoint_t_ns_ >= static_cast<std::int64_t>(options_.checkpoint_period_s * 1e9)) {
+      last_checkpoint_t_ns_ = s.t_ns;
+      try {
+        write_checkpoint(checkpoint_path_, {s.t_ns, s.pos_w_m, s.vel_w_mps, s.q_world_body});
+      } catch (const std::runtime_error& e) {
+        if (!checkpoint_warned_) ctx_.log.warn() << e.what() << " (a restart will begin a new frame)";
+        checkpoint_warned_ = true;
+      }
+    }
     state_pub_.publish(to_msg(s, ctx_.vehicle_id, seq_++));
     if (options_.publish_odometry && s.source == StateSource::kCameraUpdate) odom_pub_.publish(to_odometry(s));
   }
@@ -235,7 +395,19 @@ class EstimatorComponent final : public runtime::Component {
   std::int64_t imu_publish_period_ns_;
   mutable std::mutex mutex_;
   std::unique_ptr<StateEstimator> estimator_;
-  std::multimap<std::int64_t, Input> queue_;
+  std::multimap<QueueKey, Input> queue_;
+  std::string checkpoint_path_;
+  std::optional<StateCheckpoint> restore_;
+  bool catching_up_ = true, replaying_ = false, checkpoint_warned_ = false;
+  std::optional<std::chrono::steady_clock::time_point> catch_up_deadline_;
+  std::chrono::steady_clock::time_point first_input_at_;
+  std::int64_t last_checkpoint_t_ns_ = std::numeric_limits<std::int64_t>::min() / 2;
+  std::array<std::int64_t, 3> oldest_ns_{std::numeric_limits<std::int64_t>::max(), std::numeric_limits<std::int64_t>::max(),
+                                         std::numeric_limits<std::int64_t>::max()};  ///< IMU, range, frame
+  std::array<std::int64_t, 3> newest_ns_{std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::min(),
+                                         std::numeric_limits<std::int64_t>::min()};
+  bool history_spans_checkpoint_ = false;
+  std::int64_t replayed_up_to_ns_ = std::numeric_limits<std::int64_t>::min();
   std::int64_t last_imu_t_ns_ = std::numeric_limits<std::int64_t>::min();
   std::int64_t last_imu_publish_ns_ = std::numeric_limits<std::int64_t>::min() / 2;
   std::uint32_t seq_ = 0;
@@ -243,6 +415,7 @@ class EstimatorComponent final : public runtime::Component {
   std::atomic<std::uint64_t>& reorder_dropped_;
   std::atomic<std::uint64_t>& estimator_rejected_;
   std::atomic<std::uint64_t>& frames_ignored_;
+  std::atomic<std::uint64_t>& late_history_;
   runtime::Publisher<msg::VehicleStatePubSubType> state_pub_;
   runtime::Publisher<nav_msgs::msg::OdometryPubSubType> odom_pub_;
   runtime::Subscriber<sensor_msgs::msg::CameraInfoPubSubType> camera_info_;

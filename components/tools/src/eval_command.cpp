@@ -12,6 +12,7 @@ void register_eval_command(CLI::App& app) {
   add_eval_estimator_command(*eval);
   add_eval_wind_command(*eval);
   add_eval_flight_command(*eval);
+  add_eval_faults_command(*eval);
 }
 
 }  // namespace mav::tools

@@ -12,5 +12,6 @@ void add_eval_imu_command(CLI::App& eval);
 void add_eval_vo_command(CLI::App& eval);
 void add_eval_estimator_command(CLI::App& eval);
 void add_eval_flight_command(CLI::App& eval);
+void add_eval_faults_command(CLI::App& eval);
 
 }  // namespace mav::tools

@@ -19,6 +19,8 @@
 #include <thread>
 #include <unistd.h>
 
+#include "fault_injector.hpp"
+#include "fault_watch.hpp"
 #include "flight_report.hpp"
 #include "flight_watch.hpp"
 #include "mav_evaluation/charts.hpp"
@@ -41,6 +43,7 @@ struct MissionFlightFlags {
   MissionFlightRequest request;
   bool json = false;
   bool realtime = true;
+  std::vector<std::string> faults;  ///< --fault specs, parsed in the callback
 };
 
 /// The forest from above, cropped to the flown area with a margin (a 400 m forest at 4 px/m
@@ -108,6 +111,12 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   const launch::DeployPaths paths{src, runtime::executable_dir()};
   const launch::DeployFile deploy = launch::load_deploy_file(files.deploy, paths);
   std::vector<launch::ProcessSpec> processes = launch::plan_launch(deploy, {}, {});
+  if (!req.faults.empty() && req.lockstep) {
+    throw std::invalid_argument(
+        "faults need a realtime flight: in lockstep the simulator waits for every component at every step, "
+        "so it would wait for a killed one for ever (and lockstep components are never restarted)");
+  }
+  FaultInjector faults(req.faults, processes);
   if (req.dry_run) {
     for (const launch::ProcessSpec& p : processes) {
       std::string line;
@@ -136,6 +145,8 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   dds.qos_file = req.qos_file;
   ToolParticipant tool(dds, "fly mission");
   FlightWatch watch(*tool.participant, deploy.vehicle);
+  std::unique_ptr<FaultWatch> fault_watch;
+  if (!faults.empty()) fault_watch = std::make_unique<FaultWatch>(*tool.participant, deploy.vehicle);
 
   std::cerr << "mission " << m.file << ": mode " << m.mode << ", " << m.distance_m << " m at " << m.speed_mps
             << " m/s toward (" << m.goal_w_m.x() << ", " << m.goal_w_m.y() << "), seed "
@@ -152,7 +163,8 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   double last_print_s = -1e9;
   double last_sim_s = -1.0, last_advance_wall_s = 0.0;
   while (true) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    // Faults are sent on time to within this poll (a stall's SIGCONT too).
+    std::this_thread::sleep_for(std::chrono::milliseconds(faults.empty() ? 200 : 20));
     if (supervisor_done) {
       end_reason = "the system stopped before the end of the mission (see " + out + "/flight.log)";
       break;
@@ -164,7 +176,12 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
       std::fprintf(stderr, "  t %6.1f s (sim %6.1f s): %7.1f of %.0f m flown autonomously, %zu interventions, %zu contacts\n",
                    wall_s, p.sim_s, p.autonomous_m, m.distance_m, p.interventions, p.contacts);
     }
-    if (p.autonomous_m >= m.distance_m) {
+    if (fault_watch && p.have_truth) faults.poll(p.sim_s, fault_watch->sim_now_ns(), supervisor);
+    if (req.end_after_faults && faults.finished(p.sim_s, req.fault_settle_s)) {
+      end_reason = "fault schedule done";
+      break;
+    }
+    if (p.autonomous_m >= m.distance_m && !req.end_after_faults) {
       end_reason = "distance reached";
       break;
     }
@@ -188,6 +205,11 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   FlightWatch::Result r = watch.finish();
+  std::vector<evaluation::FaultOutcome> fault_outcomes;
+  if (fault_watch) {
+    fault_outcomes = faults.outcomes(fault_watch->timeline());
+    fault_watch.reset();
+  }
   supervisor.request_stop();
   runner.join();
   bool all_clean = true;
@@ -249,6 +271,18 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
                    {"counters", h.counters}};
   }
   j["components"] = comps;
+  if (!req.faults.empty()) {
+    nlohmann::ordered_json fj = faults_json(fault_outcomes, req.max_resume_s);
+    std::size_t k = 0;
+    for (const FaultInjector::Scheduled& f : faults.schedule()) {
+      if (!f.sent || k >= fj.size()) continue;
+      fj[k]["sent_wall_ns"] = f.sent_wall_ns;    // against a recording's log times
+      fj[k]["ended_wall_ns"] = f.ended_wall_ns;
+      ++k;
+    }
+    j["faults"] = fj;
+    j["faults_max_resume_s"] = req.max_resume_s;
+  }
   j["pipeline"] = pipeline_json(r);
   {
     // The estimate's drift against the truth (the frame everything onboard flies in).
@@ -324,10 +358,25 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   } catch (const std::exception& e) {
     std::cerr << "mav fly: no report: " << e.what() << "\n";
   }
-  const bool ok = end_reason == "distance reached" || end_reason == "time limit reached";
+  const bool ok =
+      end_reason == "distance reached" || end_reason == "time limit reached" || end_reason == "fault schedule done";
   outcome.exit_code = ok && all_clean ? 0 : 1;
   outcome.summary = std::move(j);
   return outcome;
+}
+
+void print_fault_table(const nlohmann::ordered_json& faults, double max_resume_s) {
+  const auto s = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; };
+  std::printf("%-30s %7s %9s %9s %13s %9s %6s\n", "fault", "at s", "rejoin s", "resume s", "down max m/s", "contacts",
+              "pass");
+  for (const auto& f : faults) {
+    std::printf("%-30s %7.1f %9.2f %9.2f %13.2f %9zu %6s\n", f.value("fault", "").c_str(), f.value("t_s", 0.0),
+                s(f["rejoin_s"]), s(f["resume_s"]), s(f["max_speed_while_down_mps"]),
+                f.value("contacts", std::size_t{0}) + f.value("interventions", std::size_t{0}),
+                f.value("passed", false) ? "yes" : "NO");
+  }
+  std::printf("(pass: resumed within %.1f s of the fault's end, no contact and no intervention until then)\n",
+              max_resume_s);
 }
 
 void print_flight_summary(const nlohmann::ordered_json& j, const std::string& out) {
@@ -361,6 +410,7 @@ void print_flight_summary(const nlohmann::ordered_json& j, const std::string& ou
     std::printf("%-16s %-9s %9.1f %8.1f %8.1f\n", name.c_str(), c.value("state", "").c_str(),
                 c.value("mean_cpu_percent", 0.0), c.value("max_cpu_percent", 0.0), c.value("peak_rss_mb", 0.0));
   }
+  if (j.contains("faults")) print_fault_table(j["faults"], j.value("faults_max_resume_s", 3.0));
   std::printf("report: %s/report.html (summary.json, topdown.png, frames/, flight.log beside it)\n", out.c_str());
   if (j.contains("recording") && j["recording"].is_string()) {
     std::printf("recording: %s (mav bag info / mav replay; opens in Foxglove)\n", j["recording"].get<std::string>().c_str());
@@ -394,11 +444,24 @@ void add_fly_mission_options(CLI::App& fly) {
   fly.add_flag("--record", r.record,
                "record every topic into <out>/flight.mcap (MCAP: Foxglove, ros2 bag; mav replay, mav bag info)")
       ->excludes(fly.get_option("--link"));
+  fly.add_option("--fault", flags->faults,
+                 "inject a fault: kill:<process>@<t_s>, stall[=S]:<process>@<t_s> (SIGSTOP, SIGCONT S s later, "
+                 "default 2), kill:host=<host>@<t_s>; t_s in simulated seconds; repeatable; realtime only "
+                 "(mav eval faults runs the whole campaign)")
+      ->excludes("--lockstep");
   fly.add_flag("--json", flags->json, "machine-readable summary on stdout");
   fly.add_flag("--dry-run", r.dry_run, "write the flight's files and print its command lines, fly nothing");
   fly.callback([flags, &fly] {
     if (fly.get_subcommands().empty() && flags->request.mission.empty()) throw CLI::CallForHelp();
     if (flags->request.mission.empty()) return;
+    flags->request.faults.clear();
+    for (const std::string& f : flags->faults) {
+      try {
+        flags->request.faults.push_back(evaluation::parse_fault(f));
+      } catch (const std::invalid_argument& e) {
+        throw CLI::ValidationError("--fault", e.what());
+      }
+    }
     const MissionFlightOutcome o = fly_mission(flags->request);
     if (flags->request.dry_run) return;
     if (flags->json) {

@@ -6,6 +6,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "mav_evaluation/fault_plan.hpp"
+
 namespace mav::tools {
 
 struct MissionFlightRequest {
@@ -25,6 +27,13 @@ struct MissionFlightRequest {
   bool dry_run = false;                ///< write the flight's files and print its command lines only
   bool lockstep = false;               ///< the simulator waits for every component at every step
   bool record = false;                 ///< every topic into <out>/flight.mcap (the recorder component)
+  /// Faults sent through the launcher at their simulated times (realtime flights only: a
+  /// lockstep simulator would wait for the killed component for ever).
+  std::vector<evaluation::FaultSpec> faults;
+  /// End `fault_settle_s` of simulated time after the last fault instead of at the distance.
+  bool end_after_faults = false;
+  double fault_settle_s = 15.0;
+  double max_resume_s = 3.0;           ///< a fault "passes" when the flight resumed within this
 };
 
 struct MissionFlightOutcome {
@@ -38,6 +47,9 @@ struct MissionFlightOutcome {
 /// summary.json, topdown.png, the example frames and report.html. Throws config::ConfigError
 /// for a bad mission file.
 MissionFlightOutcome fly_mission(const MissionFlightRequest& request);
+
+/// The faults' outcomes (summary.json "faults") as a table for people.
+void print_fault_table(const nlohmann::ordered_json& faults, double max_resume_s);
 
 /// The one-screen summary of a flight for people.
 void print_flight_summary(const nlohmann::ordered_json& summary, const std::string& out_dir);

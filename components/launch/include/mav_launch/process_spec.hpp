@@ -16,6 +16,7 @@ struct ProcessSpec {
   std::vector<std::string> argv;  ///< argv[0] is the absolute path of the executable
   std::vector<std::pair<std::string, std::string>> env;  ///< set on top of the launcher's environment
   RestartSpec restart;
+  std::string host;               ///< the deploy file's host it belongs to ("" outside a deploy file)
 };
 
 }  // namespace mav::launch

@@ -60,6 +60,13 @@ class Supervisor {
   /// Asks run() to stop; safe from any thread and from a signal handler.
   void request_stop();
 
+  /// Sends `signo` to the process group of every running process named `name` (a fault
+  /// injection: SIGKILL, SIGSTOP, SIGCONT), from run()'s thread at its next wake-up, with a
+  /// "[launch] fault:" line in the log. What follows is the ordinary policy: a killed process is
+  /// restarted as if it had crashed. Safe from any thread; ignored once a stop has begun or
+  /// when no process of that name runs (logged).
+  void inject_signal(const std::string& name, int signo);
+
   /// Per process, in the order given; filled by run().
   const std::vector<ProcessResult>& results() const;
 
