@@ -32,3 +32,11 @@ hosts:
         component: monitor
         config: config/monitor/base_station.yaml
         restart: on-failure
+      # Live view for the operator (issue 10): Foxglove WebSocket ws://127.0.0.1:8765 and a page at
+      # http://127.0.0.1:8080/ (config/viewer/viewer.yaml: bind_address to reach it from another machine).
+      - name: viewer
+        component: viewer
+        config: config/viewer/viewer.yaml
+        args: [--use-sim-time]
+        restart: on-failure
+        max_restarts: 5

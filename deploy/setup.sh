@@ -10,6 +10,8 @@ packages=(
   libeigen3-dev libopencv-dev liboctomap-dev libyaml-cpp-dev
   libcli11-dev nlohmann-json3-dev libzstd-dev liblz4-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libwebsocketpp-dev libasio-dev libcpp-httplib-dev
+  chromium
 )
 
 missing=()
@@ -41,6 +43,9 @@ echo "setup: built into $root/build (executables in build/bin)"
 # The test-only independent MCAP reader (@mcap/core from the npm registry, exact versions in
 # the lock file): installed once, skipped when it is already there.
 sh "$root/tests/interop/mcap/install.sh" > /dev/null
+# The test-only Foxglove WebSocket client (@foxglove/ws-protocol from the npm registry) that
+# checks what the viewer serves; the page test uses Debian's chromium (above) headless.
+sh "$root/tests/interop/foxglove/install.sh" > /dev/null
 
 # The sample sequence the README's first command plays (10 s of synthetic EuRoC, seeded).
 if [ ! -f "$root/build/data/euroc_synthetic/mav0/cam0/data.csv" ]; then

@@ -32,6 +32,12 @@ mav_add_test(link_outage_flight_test SOURCES integration/link_outage_flight_test
              DEPS mav_test_support nlohmann_json::nlohmann_json LABELS e2e TIMEOUT 180)
 mav_add_test(fault_flight_test SOURCES integration/fault_flight_test.cpp
              DEPS mav_test_support nlohmann_json::nlohmann_json LABELS e2e TIMEOUT 240)
+if(TARGET mav_viewer)
+  mav_add_test(viewer_test SOURCES integration/viewer_test.cpp
+               DEPS mav_runtime mav_test_support nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc
+               LABELS integration TIMEOUT 120)
+  add_dependencies(viewer_test mav_viewer)
+endif()
 mav_add_test(security_test SOURCES integration/security_test.cpp
              DEPS mav_runtime mav_security mav_test_support LABELS integration TIMEOUT 90)
 
