@@ -97,14 +97,20 @@ InputResult StateEstimator::on_imu(const ImuInput& imu) {
     return {InputStatus::kUsed, "", state()};
   }
   const double dt = kNsToS * static_cast<double>(imu.t_ns - last_imu_t_ns_);
-  // Across a gap the trapezoid would average unrelated rates: use the new sample alone.
+  // Across a gap (the sensors restarted, a stalled driver) nothing is known of the rotation or the
+  // acceleration in between: the new sample's rate held over the whole gap turned a 1.2 s outage
+  // into a 3.3 deg heading error, for good (heading has no absolute reference here). Assume no
+  // rotation and no acceleration over the gap instead — a vehicle whose estimator has no inputs
+  // is levelled by the controller's failsafe and does not turn — and let the covariance grow.
   const bool gap = dt > options_.filter.max_imu_gap_s;
   if (gap) ++counters_.imu_gaps;
-  const Eigen::Quaterniond dq =
-      attitude_.propagate(gap ? imu.gyro_radps : last_gyro_radps_, imu.gyro_radps, imu.accel_mps2, dt);
+  const Eigen::Vector3d no_rotation = Eigen::Vector3d::Zero();
+  const Eigen::Quaterniond dq = gap ? attitude_.propagate(no_rotation, no_rotation, imu.accel_mps2, dt)
+                                    : attitude_.propagate(last_gyro_radps_, imu.gyro_radps, imu.accel_mps2, dt);
   dq_since_frame_ = (dq_since_frame_ * dq).normalized();
   const Eigen::Vector3d a_w = accel_world(imu.accel_mps2);
-  filter_.predict(gap ? a_w : 0.5 * (a_w + last_accel_w_mps2_), dt, options_.filter.accel_noise_mps2_rthz);
+  filter_.predict(gap ? Eigen::Vector3d::Zero() : Eigen::Vector3d(0.5 * (a_w + last_accel_w_mps2_)), dt,
+                  options_.filter.accel_noise_mps2_rthz);
   yaw_variance_rad2_ += options_.filter.yaw_noise_rad_rts * options_.filter.yaw_noise_rad_rts * dt;
   last_imu_t_ns_ = imu.t_ns;
   last_gyro_radps_ = imu.gyro_radps;

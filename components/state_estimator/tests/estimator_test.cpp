@@ -259,3 +259,30 @@ TEST(StateEstimator, MalformedInputsAreRejectedWithAReasonAndCounted) {
 
 }  // namespace
 }  // namespace mav::state_estimator
+
+namespace mav::state_estimator {
+namespace {
+
+TEST(StateEstimator, AnImuGapIsBridgedWithoutRotationOrAcceleration) {
+  // 1 s of level hover at 200 Hz, a 1.2 s gap (the sensors restarted), then a sample with a yaw
+  // rate of 0.05 rad/s: holding that rate over the gap would turn the heading by 3.4 deg.
+  StateEstimator est(StateEstimatorOptions{});
+  std::int64_t t = 1'000'000'000;
+  for (int i = 0; i < 200; ++i, t += 5'000'000) {
+    ASSERT_EQ(est.on_imu({t, Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, kG)}).status, InputStatus::kUsed);
+  }
+  const double yaw_before = est.state().yaw_rad;
+  const Eigen::Vector3d vel_before = est.state().vel_w_mps;
+  t += 1'200'000'000;
+  ASSERT_EQ(est.on_imu({t, Eigen::Vector3d(0, 0, 0.05), Eigen::Vector3d(0.5, 0, kG)}).status, InputStatus::kUsed);
+  EXPECT_EQ(est.counters().imu_gaps, 1u);
+  EXPECT_NEAR(est.state().yaw_rad, yaw_before, 1e-9);
+  EXPECT_NEAR((est.state().vel_w_mps - vel_before).norm(), 0.0, 1e-9);  // no 0.5 m/s^2 x 1.2 s
+  // The next sample, 5 ms on, integrates normally again.
+  t += 5'000'000;
+  est.on_imu({t, Eigen::Vector3d(0, 0, 0.05), Eigen::Vector3d(0, 0, kG)});
+  EXPECT_NEAR(est.state().yaw_rad - yaw_before, 0.05 * 0.005, 1e-6);
+}
+
+}  // namespace
+}  // namespace mav::state_estimator

@@ -88,12 +88,20 @@ std::map<std::string, TopicLog> read_topics(const std::string& path, const std::
   return out;
 }
 
-/// The silence the fault left: from the last message before it to the first after it.
+/// The silence the fault left: the longest interval between two consecutive messages from
+/// 0.5 s before it to 12 s after (messages already in the recorder's queue when the writer died
+/// still arrive after the kill, so the interval around the kill's instant alone can be short).
 double gap_s(const TopicLog& log, std::int64_t sent_wall_ns) {
-  const auto sent = static_cast<std::uint64_t>(sent_wall_ns);
-  const auto after = std::upper_bound(log.log_ns.begin(), log.log_ns.end(), sent);
-  if (after == log.log_ns.begin() || after == log.log_ns.end()) return NAN;
-  return 1e-9 * static_cast<double>(*after - *(after - 1));
+  const auto from = static_cast<std::uint64_t>(sent_wall_ns - 500'000'000);
+  const auto to = static_cast<std::uint64_t>(sent_wall_ns + 12'000'000'000);
+  auto it = std::lower_bound(log.log_ns.begin(), log.log_ns.end(), from);
+  if (it == log.log_ns.end()) return NAN;
+  double longest = NAN;
+  for (auto next = it + 1; next != log.log_ns.end() && *it <= to; ++it, ++next) {
+    const double g = 1e-9 * static_cast<double>(*next - *it);
+    if (!(g <= longest)) longest = g;
+  }
+  return longest;
 }
 
 void write_chart(const std::string& path, const nlohmann::ordered_json& faults, double max_resume_s) {
