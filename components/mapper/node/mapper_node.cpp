@@ -18,8 +18,10 @@
 #include <condition_variable>
 #include <filesystem>
 #include <memory>
+#include <iomanip>
 #include <mutex>
 #include <optional>
+#include <sstream>
 #include <thread>
 
 #include <CLI/CLI.hpp>
@@ -44,6 +46,12 @@ namespace {
 constexpr std::int64_t kNsPerS = 1'000'000'000;
 
 std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
+
+std::string stamp_text(std::int64_t t_ns) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(3) << 1e-9 * static_cast<double>(t_ns) << " s";
+  return s.str();
+}
 
 Eigen::Isometry3d make_pose(const std::array<double, 3>& p, const std::array<double, 4>& q_xyzw) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -296,7 +304,9 @@ class MapperComponent final : public runtime::Component {
       if (T_world_body) keyframe_pose_ = std::pair{d.pose_t_ns, *T_world_body};
     }
     if (!T_world_body) {
-      why = "no vehicle pose at its stamp";
+      why = "no vehicle pose at its keyframe's stamp " + stamp_text(d.pose_t_ns) + " (states held: " +
+            (poses_.oldest_t_ns() ? stamp_text(*poses_.oldest_t_ns()) + " to " + stamp_text(*poses_.newest_t_ns())
+                                  : std::string("none")) + ")";
       return std::nullopt;
     }
     if (options_.input != "truth" && state_has_attitude_) {

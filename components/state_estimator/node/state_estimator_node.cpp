@@ -331,8 +331,11 @@ class EstimatorComponent final : public runtime::Component {
                         << " s); starting a new frame";
       }
     }
-    // One replay in time order; only the present state is published (a burst of old states
-    // would be stale for the controller).
+    // One replay in time order. Its camera-rate states are published (in stamp order, so the
+    // controller ends on the present one): the mapper places a depth map at its keyframe's stamp,
+    // and a hovering VO keeps its first keyframe, taken while this node gathered — with no state
+    // from then the mapper dropped every depth map and the vehicle held until the pilot counted
+    // it stuck (link_outage_flight_test). The IMU-rate states of the replay are left out.
     replaying_ = true;
     if (!queue_.empty()) replayed_up_to_ns_ = queue_.rbegin()->first.first;
     while (!queue_.empty()) {
@@ -375,7 +378,7 @@ class EstimatorComponent final : public runtime::Component {
   }
 
   void publish(const VehicleStateEstimate& s) {
-    if (replaying_) return;
+    if (replaying_ && s.source != StateSource::kCameraUpdate) return;
     if (!checkpoint_path_.empty() && s.valid && s.source == StateSource::kCameraUpdate &&
         s.t_ns - last_checkpoint_t_ns_ >= static_cast<std::int64_t>(options_.checkpoint_period_s * 1e9)) {
       last_checkpoint_t_ns_ = s.t_ns;
