@@ -35,7 +35,7 @@ mav_add_test(fault_flight_test SOURCES integration/fault_flight_test.cpp
 if(TARGET mav_viewer)
   mav_add_test(viewer_test SOURCES integration/viewer_test.cpp
                DEPS mav_runtime mav_test_support nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc
-               LABELS integration TIMEOUT 120)
+               LABELS integration TIMEOUT 420)
   add_dependencies(viewer_test mav_viewer)
 endif()
 mav_add_test(security_test SOURCES integration/security_test.cpp

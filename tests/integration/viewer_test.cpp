@@ -15,6 +15,7 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <regex>
@@ -361,6 +362,28 @@ std::string chromium_program() {
   return "";
 }
 
+/// Headless Chromium with a virtual-time budget now and then never exits, before or after its
+/// work (seen in CI: the whole test ran into CTest's timeout; known upstream for
+/// --virtual-time-budget and the new headless mode). Each run gets a wall-clock limit; a run that
+/// had finished its work (the DOM dumped, the screenshot written) counts, a run that had not is
+/// tried again, up to three times.
+mav::test::RunResult run_chromium(const std::string& command, const std::string& screenshot) {
+  mav::test::RunResult r;
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    if (!screenshot.empty()) fs::remove(screenshot);
+    r = mav::test::run_command("timeout -k 5 45 " + command);
+    const bool dom_done = r.out.find("</html>") != std::string::npos;
+    const bool shot_done = screenshot.empty() || fs::exists(screenshot);
+    if (r.exit_code == 0 || (dom_done && shot_done)) {
+      r.exit_code = 0;
+      return r;
+    }
+    std::cerr << "chromium attempt " << attempt << " ended with status " << r.exit_code
+              << (r.exit_code == 124 ? " (ran past 45 s)" : "") << "; trying again\n";
+  }
+  return r;
+}
+
 TEST(Viewer, LivePageInHeadlessChromiumShowsTheCameraDepthAndMapAndItsFrameCounterAdvances) {
   const std::string chromium = chromium_program();
   if (chromium.empty()) GTEST_SKIP() << "Chromium is not installed (deploy/setup.sh installs Debian's chromium)";
@@ -389,7 +412,7 @@ TEST(Viewer, LivePageInHeadlessChromiumShowsTheCameraDepthAndMapAndItsFrameCount
     return m.size() > 1 ? std::stoll(m[1].str()) : -1;
   };
   // First load: the screenshot and the DOM in one run (Chromium takes seconds to start here).
-  const auto r = mav::test::run_command(browser + "--screenshot=" + shot + " --dump-dom " + url + "/");
+  const auto r = run_chromium(browser + "--screenshot=" + shot + " --dump-dom " + url + "/", shot);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const long long first = frame_of(r);
   const cv::Mat img = cv::imread(shot, cv::IMREAD_COLOR);
@@ -417,7 +440,7 @@ TEST(Viewer, LivePageInHeadlessChromiumShowsTheCameraDepthAndMapAndItsFrameCount
   EXPECT_GT(count_near(img, map, cv::Vec3b(100, 100, 100), 20), 200);  // the library around it
 
   // Second load: the counter has advanced (new camera frames kept arriving in between).
-  const auto again = mav::test::run_command(browser + "--dump-dom " + url + "/");
+  const auto again = run_chromium(browser + "--dump-dom " + url + "/", "");
   ASSERT_EQ(again.exit_code, 0) << again.err;
   const long long second = frame_of(again);
   scene.stop();
