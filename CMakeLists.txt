@@ -21,6 +21,8 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
 option(MAV_BUILD_TESTS "Build the test suite" ON)
 option(MAV_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# MAV_SANITIZE=address|thread: ASan+UBSan or TSan for everything (turns the benchmarks off).
+include(cmake/MavSanitizers.cmake)
 
 find_package(fastcdr REQUIRED)
 find_package(fastrtps 2.9 REQUIRED)

@@ -32,9 +32,15 @@ function(mav_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main Threads::Threads)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  # A sanitized build (cmake/MavSanitizers.cmake) runs slower: its factor scales the timeout, and
+  # its *SAN_OPTIONS reach the test and every process the test starts.
+  if(MAV_SANITIZER_TIMEOUT_FACTOR)
+    math(EXPR ARG_TIMEOUT "${ARG_TIMEOUT} * ${MAV_SANITIZER_TIMEOUT_FACTOR}")
+  endif()
+  set(test_env "MAV_SOURCE_DIR=${CMAKE_SOURCE_DIR}" "MAV_BIN_DIR=${CMAKE_BINARY_DIR}/bin" ${MAV_SANITIZER_TEST_ENV})
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
-    ENVIRONMENT "MAV_SOURCE_DIR=${CMAKE_SOURCE_DIR};MAV_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
+    ENVIRONMENT "${test_env}")
 endfunction()
 
 # mav_add_benchmark(NAME SOURCES... [DEPS ...]): a Google Benchmark executable in build/bin.

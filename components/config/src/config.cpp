@@ -3,6 +3,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
+#include <ios>
 #include <sstream>
 
 namespace mav::config {
@@ -57,6 +59,11 @@ Node::Node(std::shared_ptr<const Impl> impl, std::string file, std::string path)
     : impl_(std::move(impl)), file_(std::move(file)), path_(std::move(path)) {}
 
 Node Node::load_file(const std::string& path) {
+  // A directory opens as a stream on Linux and fails on the first read, inside yaml-cpp, which
+  // then leaks its read buffer (`world: config/` in a sim config; found by
+  // tests/fuzz/fuzz_options.cpp): refused before yaml-cpp sees it.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path, "", "a readable YAML file", "a directory");
   try {
     auto impl = std::make_shared<Impl>();
     impl->node = YAML::LoadFile(path);
@@ -65,6 +72,9 @@ Node Node::load_file(const std::string& path) {
     throw ConfigError(path, "", "a readable YAML file", "cannot open it");
   } catch (const YAML::ParserException& e) {
     throw ConfigError(path, "line " + std::to_string(e.mark.line + 1), "valid YAML", e.msg);
+  } catch (const std::ios_base::failure& e) {
+    // Any other read error of an opened file (EIO, ...) surfaces the same way.
+    throw ConfigError(path, "", "a readable YAML file", std::string("a read error (") + e.what() + ")");
   }
 }
 
@@ -102,7 +112,13 @@ bool Node::has(std::string_view key) const {
 std::vector<std::string> Node::keys() const {
   std::vector<std::string> out;
   if (!impl_->node.IsMap()) return out;
-  for (const auto& kv : impl_->node) out.push_back(kv.first.as<std::string>());
+  // A key that is a list, a mapping or null (`[a, b]: 1`, `? {x: 1}`, `~: 1`) is valid YAML but
+  // names no option; as<std::string>() would throw yaml-cpp's "bad conversion", which names
+  // neither file nor key (found by tests/fuzz/fuzz_config.cpp).
+  for (const auto& kv : impl_->node) {
+    if (!kv.first.IsScalar()) fail("", "a mapping whose keys are plain names", scalar_text(kv.first) + " as a key");
+    out.push_back(kv.first.Scalar());
+  }
   return out;
 }
 

@@ -83,3 +83,24 @@ TEST(Config, SequenceAccess) {
   EXPECT_EQ(items.at(1).get_string("name", ""), "b");
   EXPECT_EQ(items.at(1).path_of("name"), "items[1].name");
 }
+
+// A key that is a list, a mapping or null is valid YAML but no option name: refused with a
+// ConfigError, not yaml-cpp's bad-conversion exception (found by tests/fuzz/fuzz_config.cpp).
+TEST(Config, NonScalarKeyIsRefusedWithFileAndKind) {
+  for (const char* text : {"[a, b]: 1\n", "? {x: 1}\n: 2\n", "~: 3\n"}) {
+    const Node n = Node::from_string(text, "keys.yaml");
+    const std::string e = error_of([&] { n.reject_unknown_keys({"a"}); });
+    EXPECT_NE(e.find("keys.yaml"), std::string::npos) << text << ": " << e;
+    EXPECT_NE(e.find("as a key"), std::string::npos) << text << ": " << e;
+  }
+  EXPECT_EQ(Node::from_string("a: 1\nb: 2\n", "keys.yaml").keys(), (std::vector<std::string>{"a", "b"}));
+}
+
+// A directory opens as a stream and fails on reading, inside yaml-cpp: a ConfigError naming the
+// path, not std::ios_base::failure (found by tests/fuzz/fuzz_options.cpp with `world: config/`).
+TEST(Config, DirectoryIsNotAYamlFile) {
+  const std::string dir = ::testing::TempDir();
+  const std::string e = error_of([&] { (void)Node::load_file(dir); });
+  EXPECT_NE(e.find(dir), std::string::npos) << e;
+  EXPECT_NE(e.find("expected a readable YAML file, got a directory"), std::string::npos) << e;
+}

@@ -22,6 +22,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "guarded_type.hpp"
 #include "loopback_transports.hpp"
 #include "mav_runtime/link_hosts.hpp"
 #include "qos_profiles.hpp"
@@ -357,7 +358,9 @@ struct Participant::Impl {
     const std::string type_name = type->getName();
     auto type_it = types.find(type_name);
     if (type_it == types.end()) {
-      auto support = std::make_shared<dds::TypeSupport>(type.release());
+      // Wrapped so that a payload the generated deserialize throws on is dropped, not fatal
+      // (guarded_type.hpp).
+      auto support = std::make_shared<dds::TypeSupport>(new GuardedType(std::move(type)));
       if (support->register_type(participant) != ReturnCode_t::RETCODE_OK) {
         throw std::runtime_error("cannot register type " + type_name);
       }

@@ -93,8 +93,14 @@ std::optional<std::string> StampOrder::check(std::int64_t t_ns) {
   if (any_ && t_ns <= last_ns_) {
     return "stamp " + std::to_string(t_ns) + " ns is not newer than the last one (" + std::to_string(last_ns_) + ")";
   }
-  if (any_ && t_ns - last_ns_ > max_jump_ns_) {
-    return "stamp jumps " + std::to_string((t_ns - last_ns_) / 1'000'000) + " ms ahead";
+  if (any_) {
+    // t_ns > last_ns_ here, so the difference is positive, but it can exceed INT64_MAX (a stamp
+    // near +2^63 after one near -2^63): taken in uint64, where it always fits (found by
+    // tests/fuzz/fuzz_validators.cpp; the signed subtraction overflowed).
+    const std::uint64_t ahead_ns = static_cast<std::uint64_t>(t_ns) - static_cast<std::uint64_t>(last_ns_);
+    if (max_jump_ns_ < 0 || ahead_ns > static_cast<std::uint64_t>(max_jump_ns_)) {
+      return "stamp jumps " + std::to_string(ahead_ns / 1'000'000) + " ms ahead";
+    }
   }
   any_ = true;
   last_ns_ = t_ns;

@@ -1,8 +1,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <thread>
 
+#include <fastcdr/exceptions/BadParamException.h>
+
+#include "../src/guarded_type.hpp"
+#include "mav_controlPubSubTypes.h"
+#include "mav_runtime/cdr_guard.hpp"
 #include "mav_runtime/clock.hpp"
 #include "mav_runtime/counters.hpp"
 #include "mav_runtime/log.hpp"
@@ -156,4 +162,48 @@ TEST(Validators, StampOrderRejectsStaleAndDuplicate) {
   EXPECT_FALSE(order.check(200));
   EXPECT_TRUE(order.check(200 + 2'000'000'000LL));
   EXPECT_EQ(StampOrder::to_ns(2, 5), 2'000'000'005LL);
+}
+
+// The gap between two stamps can exceed INT64_MAX; it is measured without overflow (UBSan found
+// the signed subtraction through tests/fuzz/fuzz_validators.cpp).
+TEST(Validators, StampOrderJumpAcrossTheWholeRange) {
+  StampOrder order;
+  EXPECT_FALSE(order.check(std::numeric_limits<std::int64_t>::min() + 1));
+  const auto reason = order.check(std::numeric_limits<std::int64_t>::max());
+  ASSERT_TRUE(reason);
+  EXPECT_NE(reason->find("18446744073709 ms ahead"), std::string::npos) << *reason;
+  EXPECT_FALSE(order.check(std::numeric_limits<std::int64_t>::min() + 2));  // the jump was not accepted
+}
+
+// A boolean byte other than 0/1 or a header that is not CDR makes the generated deserialize throw
+// (fastddsgen 2.3 catches only truncation); on Fast DDS's listener thread that ended the node.
+// The runtime's readers drop such a sample instead (found by tests/fuzz/fuzz_cdr.cpp).
+TEST(CdrGuard, MalformedPayloadIsRefusedNotThrown) {
+  using eprosima::fastrtps::rtps::SerializedPayload_t;
+  mav::msg::WindEstimatePubSubType generated;
+  GuardedType guarded(std::make_unique<mav::msg::WindEstimatePubSubType>());
+  EXPECT_STREQ(guarded.getName(), generated.getName());
+  EXPECT_EQ(guarded.m_typeSize, generated.m_typeSize);
+  EXPECT_EQ(guarded.m_isGetKeyDefined, generated.m_isGetKeyDefined);
+
+  mav::msg::WindEstimate sent;
+  sent.vehicle_id("mav1");
+  sent.window_size(7);
+  sent.applied(true);
+  SerializedPayload_t payload(guarded.getSerializedSizeProvider(&sent)());
+  ASSERT_TRUE(guarded.serialize(&sent, &payload));
+  mav::msg::WindEstimate got;
+  ASSERT_TRUE(guarded.deserialize(&payload, &got));
+  EXPECT_TRUE(got == sent);
+
+  payload.data[payload.length - 1] = 2;  // `applied`, the last field: neither false nor true
+  EXPECT_THROW(generated.deserialize(&payload, &got), eprosima::fastcdr::exception::BadParamException);
+  EXPECT_FALSE(deserialize_guarded(generated, &payload, &got));
+  EXPECT_FALSE(guarded.deserialize(&payload, &got));
+
+  payload.data[payload.length - 1] = 1;
+  payload.data[0] = 0x7f;  // not a CDR encapsulation
+  EXPECT_FALSE(guarded.deserialize(&payload, &got));
+  payload.length = 3;  // truncated: refused by the generated code itself
+  EXPECT_FALSE(guarded.deserialize(&payload, &got));
 }

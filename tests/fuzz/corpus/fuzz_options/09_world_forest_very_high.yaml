@@ -1,0 +1,20 @@
+	# World: harder than the paper: 1 tree per 4 x 4 m^2 (the paper's dense forest has 1 per 6 x 6 m^2).
+# The simulator and the sensors' simulator backend load the same file, so both see one forest.
+seed: 1
+preset: custom
+density_trees_per_m2: 0.0625   # 1 tree per 4 x 4 m^2
+x_min_m: -20.0               # region (world frame: x forward, y left, z up)
+x_max_m: 400.0
+y_min_m: -100.0
+y_max_m: 100.0
+radius_min_m: 0.1            # trunk radius range
+radius_max_m: 0.5
+height_min_m: 4.0
+height_max_m: 15.0
+lean_max_rad: 0.17           # up to ~10 degrees, on lean_fraction of the trees
+lean_fraction: 0.3
+ground_amplitude_m: 0.3      # gently rolling ground
+ground_wavelength_m: 30.0
+start_x_m: 0.0               # the vehicle starts here, with no tree within clear_radius_m
+start_y_m: 0.0
+clear_radius_m: 3.0
