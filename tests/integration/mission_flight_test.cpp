@@ -4,7 +4,8 @@
 // the goal with at most one intervention of the simulator's safety pilot. The harness's own
 // outputs (summary, report page, pictures, per-stage pipeline records, the flight's deploy
 // file) are checked too. Flown twice: in lockstep the same seed gives the same flight, pose for
-// pose, however loaded the machine is.
+// pose, however loaded the machine is — the first with the live viewer watching, the second
+// without.
 #include <filesystem>
 #include <fstream>
 
@@ -22,18 +23,24 @@ std::vector<std::string> lines_of(const std::string& path) {
   return lines;
 }
 
-mav::test::RunResult fly(const std::string& out) {
+mav::test::RunResult fly(const std::string& out, const std::string& extra = "") {
   const std::string src = std::getenv("MAV_SOURCE_DIR") ? std::getenv("MAV_SOURCE_DIR") : ".";
   std::filesystem::remove_all(out);
   return mav::test::run_command(mav::test::bin_dir() + "/mav fly --mission " + src +
-                                "/config/missions/demo.yaml --lockstep --distance 30 --seed 1 --out " + out + " --json");
+                                "/config/missions/demo.yaml --lockstep --distance 30 --seed 1 --out " + out + " --json" +
+                                extra);
 }
+
+/// The viewer is built where websocketpp and cpp-httplib are installed (deploy/setup.sh does).
+bool have_viewer() { return std::filesystem::exists(mav::test::bin_dir() + "/mav_viewer"); }
 
 }  // namespace
 
 TEST(MissionFlight, ThirtyMetresThroughTheLowDensityForestInLockstepTwice) {
   const std::string out = ::testing::TempDir() + "/mission_flight_" + std::to_string(::getpid());
-  const auto r = fly(out);
+  // The first flight with the live viewer (`--view`, as the README's demo): it prints the page's
+  // URL, and, watching only, changes nothing of the flight (the second, without it, is the same).
+  const auto r = fly(out, have_viewer() ? " --view" : "");
   ASSERT_EQ(r.exit_code, 0) << r.err << "\n" << mav::test::slurp(out + "/flight.log");
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["end"], "distance reached") << r.out;
@@ -62,6 +69,10 @@ TEST(MissionFlight, ThirtyMetresThroughTheLowDensityForestInLockstepTwice) {
   EXPECT_GT(j["estimate_drift"]["samples"].get<int>(), 10);
   EXPECT_LT(j["estimate_drift"]["max_position_error_m"].get<double>(), 3.0) << j["estimate_drift"].dump();
   EXPECT_EQ(j["timing"], "lockstep");
+  if (have_viewer()) {
+    EXPECT_NE(r.err.find("live view: open http://127.0.0.1:"), std::string::npos) << r.err;
+    EXPECT_TRUE(j["components"].contains("viewer")) << "the viewer sent no heartbeat\n" << r.out;
+  }
 
   // The same seed again: the same flight. The harness stops each when it sees the distance
   // reached, a moment apart; up to there every 0.1 s pose is the same to the last printed digit.

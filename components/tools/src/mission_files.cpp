@@ -55,7 +55,7 @@ YAML::Node xy(const Eigen::Vector2d& v) {
 }  // namespace
 
 FlightFiles write_flight_files(const MissionSpec& m, const std::string& src, const std::string& out_dir, int domain_id,
-                               const FlightTransport& transport, bool record) {
+                               const FlightTransport& transport, const FlightExtras& extras) {
   std::filesystem::create_directories(out_dir);
   const std::string why = "written by mav fly --mission " + m.file;
   FlightFiles f;
@@ -169,7 +169,23 @@ FlightFiles write_flight_files(const MissionSpec& m, const std::string& src, con
       }
     }
   }
-  if (record) {
+  if (extras.view) {
+    // On the base station, after every pipeline component (so it stops first). Ports 0: any
+    // free ones (parallel flights never collide), named in viewer_urls.txt once it listens. Not
+    // a lockstep member: like the monitor it only watches.
+    YAML::Node entry;
+    entry["name"] = "viewer";
+    entry["component"] = "viewer";
+    entry["config"] = snapshot(src, "config/viewer/viewer.yaml", out_dir, "viewer.yaml");
+    YAML::Node args(YAML::NodeType::Sequence);
+    for (const char* a : {"--use-sim-time", "--http-port", "0", "--ws-port", "0", "--url-file"}) args.push_back(a);
+    args.push_back(std::filesystem::absolute(out_dir + "/viewer_urls.txt").string());
+    entry["args"] = args;
+    entry["restart"] = "never";
+    YAML::Node host = deploy["hosts"]["base_station"] ? deploy["hosts"]["base_station"] : deploy["hosts"].begin()->second;
+    host["components"].push_back(entry);
+  }
+  if (extras.record) {
     // First of the first host: the launcher starts it before any publisher (it discovers each
     // topic as it appears) and stops it last (children stop last started first).
     YAML::Node rec;

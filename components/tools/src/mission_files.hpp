@@ -26,10 +26,18 @@ struct FlightTransport {
   bool lockstep = false;
 };
 
-/// Throws std::runtime_error naming the file when one cannot be read or written. `record`: the
-/// deploy file also starts the recorder (mav_recorder) first of all, so it stops last, writing
-/// every topic into <out_dir>/flight.mcap.
+/// Components a flight adds to the shipped deploy file.
+struct FlightExtras {
+  /// The recorder (mav_recorder) first of all, so it stops last, writing every topic into
+  /// <out_dir>/flight.mcap.
+  bool record = false;
+  /// The live viewer on the base station, on free ports (parallel flights never collide); it
+  /// writes its URLs into <out_dir>/viewer_urls.txt once it listens.
+  bool view = false;
+};
+
+/// Throws std::runtime_error naming the file when one cannot be read or written.
 FlightFiles write_flight_files(const MissionSpec& mission, const std::string& source_dir, const std::string& out_dir,
-                               int domain_id, const FlightTransport& transport = {}, bool record = false);
+                               int domain_id, const FlightTransport& transport = {}, const FlightExtras& extras = {});
 
 }  // namespace mav::tools

@@ -92,6 +92,18 @@ nlohmann::ordered_json pipeline_json(const FlightWatch::Result& r) {
           {"stages", stages}};
 }
 
+/// The viewer's URLs once it listens (it writes the file then): true when printed.
+bool print_viewer_urls(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) return false;
+  std::string kind, url;
+  while (in >> kind >> url) {
+    if (kind == "page") std::cerr << "live view: open " << url << " in a browser\n";
+    else if (kind == "foxglove") std::cerr << "live view: Foxglove connects to " << url << "\n";
+  }
+  return true;
+}
+
 }  // namespace
 
 MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
@@ -106,7 +118,8 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   outcome.out_dir = req.out.empty() ? "/tmp/mav_flight_" + std::to_string(::getpid()) : req.out;
   const std::string& out = outcome.out_dir;
   const FlightFiles files =
-      write_flight_files(m, src, out, domain, {req.transport, req.qos_file, req.link, req.lockstep}, req.record);
+      write_flight_files(m, src, out, domain, {req.transport, req.qos_file, req.link, req.lockstep},
+                         {req.record, req.view});
 
   const launch::DeployPaths paths{src, runtime::executable_dir()};
   const launch::DeployFile deploy = launch::load_deploy_file(files.deploy, paths);
@@ -162,6 +175,7 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   std::string end_reason;
   double last_print_s = -1e9;
   double last_sim_s = -1.0, last_advance_wall_s = 0.0;
+  bool viewer_url_printed = false;
   while (true) {
     // Faults are sent on time to within this poll (a stall's SIGCONT too).
     std::this_thread::sleep_for(std::chrono::milliseconds(faults.empty() ? 200 : 20));
@@ -169,6 +183,7 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
       end_reason = "the system stopped before the end of the mission (see " + out + "/flight.log)";
       break;
     }
+    if (req.view && !viewer_url_printed) viewer_url_printed = print_viewer_urls(out + "/viewer_urls.txt");
     const FlightProgress p = watch.progress();
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     if (req.progress && wall_s - last_print_s >= 5.0) {
@@ -441,6 +456,9 @@ void add_fly_mission_options(CLI::App& fly) {
                  "rate_mbps=10,burst=3 (every host on lossy-udp)");
   fly.add_option("--qos", r.qos_file, "Fast DDS XML profiles (default config/qos/profiles.xml)")
       ->check(CLI::ExistingFile);
+  fly.add_flag("--view", r.view,
+               "start the live viewer on the base station (free ports) and print its page's URL and the "
+               "Foxglove WebSocket's");
   fly.add_flag("--record", r.record,
                "record every topic into <out>/flight.mcap (MCAP: Foxglove, ros2 bag; mav replay, mav bag info)")
       ->excludes(fly.get_option("--link"));

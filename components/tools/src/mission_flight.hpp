@@ -27,6 +27,7 @@ struct MissionFlightRequest {
   bool dry_run = false;                ///< write the flight's files and print its command lines only
   bool lockstep = false;               ///< the simulator waits for every component at every step
   bool record = false;                 ///< every topic into <out>/flight.mcap (the recorder component)
+  bool view = false;                   ///< the live viewer on the base station; its page's URL is printed
   /// Faults sent through the launcher at their simulated times (realtime flights only: a
   /// lockstep simulator would wait for the killed component for ever).
   std::vector<evaluation::FaultSpec> faults;

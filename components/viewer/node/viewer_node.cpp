@@ -7,6 +7,9 @@
 #include <CLI/CLI.hpp>
 
 #include <condition_variable>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <thread>
@@ -30,6 +33,8 @@ struct Flags {
   std::optional<int> websocket_port;
   std::optional<int> http_port;
   std::optional<std::string> bind_address;
+  /// Where to write the two URLs once the servers listen (for `mav fly --view` with ports 0).
+  std::string url_file;
 };
 
 monitor::ComponentHealth from_state(msg::ComponentState s) {
@@ -72,7 +77,7 @@ std::string url_host(const std::string& address) {
 class ViewerComponent final : public runtime::Component {
  public:
   ViewerComponent(runtime::ComponentContext& ctx, const Flags& flags)
-      : ctx_(ctx), options_(with_flags(ViewerOptions::from_config(ctx.config, runtime::source_dir()), flags)) {}
+      : ctx_(ctx), options_(with_flags(ViewerOptions::from_config(ctx.config, runtime::source_dir()), flags)), url_file_(flags.url_file) {}
 
   void start() override {
     planner::TrajectoryLibrary library;
@@ -110,11 +115,13 @@ class ViewerComponent final : public runtime::Component {
       page_url_ = "http://" + url_host(options_.bind_address) + ":" + std::to_string(port) + "/";
       ctx_.log.info() << "live page on " << page_url_;
     }
+    if (!url_file_.empty()) write_url_file();
     subscribe();
     encoder_ = std::jthread([this](std::stop_token stop) { encode_loop(stop); });
   }
 
   void stop() override {
+    if (!url_file_.empty()) std::filesystem::remove(url_file_);
     encoder_ = {};
     camera_.reset();
     depth_.reset();
@@ -237,9 +244,23 @@ class ViewerComponent final : public runtime::Component {
 
   runtime::ComponentContext& ctx_;
   ViewerOptions options_;
+  std::string url_file_;
   std::unique_ptr<LiveView> view_;
   std::unique_ptr<net::WebSocketServer> ws_;
   std::unique_ptr<net::HttpServer> http_;
+  /// Two lines, `page <url>` and `foxglove <url>` (a server that is off: no line), written to a
+  /// temporary name and renamed: a reader polling for the file never sees half of it.
+  void write_url_file() {
+    const std::string tmp = url_file_ + ".tmp";
+    {
+      std::ofstream out(tmp, std::ios::trunc);
+      if (!page_url_.empty()) out << "page " << page_url_ << "\n";
+      if (!ws_url_.empty()) out << "foxglove " << ws_url_ << "\n";
+      if (!out.flush()) throw std::runtime_error("viewer: cannot write " + tmp);
+    }
+    if (std::rename(tmp.c_str(), url_file_.c_str()) != 0) throw std::runtime_error("viewer: cannot rename " + tmp + " to " + url_file_);
+  }
+
   std::string ws_url_, page_url_;
   runtime::RateLimiter ws_log_{std::chrono::seconds(5)};
   runtime::Subscriber<sensor_msgs::msg::CompressedImagePubSubType> camera_;
@@ -269,6 +290,8 @@ int main(int argc, char** argv) {
     app.add_option("--ws-port", flags->websocket_port, "Foxglove WebSocket port (0: any free one, -1: off)");
     app.add_option("--http-port", flags->http_port, "live page port (0: any free one, -1: off)");
     app.add_option("--bind-address", flags->bind_address, "address both servers listen on (default 127.0.0.1)");
+    app.add_option("--url-file", flags->url_file,
+                   "once listening, write 'page URL' and 'foxglove URL' lines to this file (removed on stop)");
   };
   spec.create = [flags](mav::runtime::ComponentContext& ctx) -> std::unique_ptr<mav::runtime::Component> {
     return std::make_unique<mav::viewer::ViewerComponent>(ctx, *flags);
