@@ -15,7 +15,6 @@ hosts:
         restart: on-failure
         max_restarts: 5
         backoff_s: 0.1
-        backoff_s: 0.5
       - name: state_estimator
         component: state_estimator
         config: config/state_estimator/sim.yaml
@@ -23,7 +22,6 @@ hosts:
         restart: on-failure
         max_restarts: 5
         backoff_s: 0.1
-        backoff_s: 0.5
       - name: controller
         component: controller
         config: config/controller/controller.yaml
@@ -31,4 +29,3 @@ hosts:
         restart: on-failure
         max_restarts: 5
         backoff_s: 0.1
-        backoff_s: 0.5

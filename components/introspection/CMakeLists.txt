@@ -3,6 +3,7 @@
 # supplies the embedded IDL texts.
 mav_add_library(mav_introspection
   SOURCES
+    src/absurd_sample.cpp
     src/array_stats.cpp
     src/cdr_decoder.cpp
     src/idl_lexer.cpp
@@ -17,6 +18,6 @@ mav_add_library(mav_introspection
 if(MAV_BUILD_TESTS)
   # The tests serialize with the generated types and fastcdr, then decode with the library.
   mav_add_test(introspection_test
-    SOURCES tests/introspection_test.cpp tests/idl_schema_test.cpp tests/render_test.cpp
+    SOURCES tests/introspection_test.cpp tests/idl_schema_test.cpp tests/render_test.cpp tests/absurd_sample_test.cpp
     DEPS mav_introspection mav_idl LABELS unit)
 endif()

@@ -23,6 +23,7 @@ add_executable(mav
   src/eval_faults_command.cpp
   src/fault_injector.cpp
   src/fault_watch.cpp
+  src/garbage_injector.cpp
   src/flight_watch.cpp
   src/fly_command.cpp
   src/mission_command.cpp

@@ -405,5 +405,19 @@
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
+
+    <!-- garbage: mav fly --garbage's writers, bad samples onto every topic (issue 9). Offers the
+         most, as replay does, so that every reader matches it (reliable, transient-local and
+         deadline-requesting readers included); depth 1: what a late joiner gets is one bad
+         sample, and a slow reader is never waited for. -->
+    <data_writer profile_name="garbage">
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <deadline><period><sec>0</sec><nanosec>200000000</nanosec></period></deadline>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
   </profiles>
 </dds>

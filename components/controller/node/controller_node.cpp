@@ -16,6 +16,7 @@
 #include "mav_runtime/component.hpp"
 #include "mav_runtime/paths.hpp"
 #include "mav_runtime/pubsub.hpp"
+#include "mav_runtime/validators.hpp"
 #include "mav_statePubSubTypes.h"
 
 namespace mav::controller {
@@ -150,7 +151,9 @@ class ControllerComponent final : public runtime::Component {
         [this](const msg::VehicleState& m) -> std::optional<std::string> {
           if (m.vehicle_id() != ctx_.vehicle_id) return "state of vehicle '" + m.vehicle_id() + "'";
           if (!finite(m.pos_w_m()) || !finite(m.vel_w_mps()) || !std::isfinite(m.yaw_rad())) return "non-finite state";
-          return std::nullopt;
+          // No more than 10 s ahead of the last: one state decades ahead, once taken, would make
+          // every true one "out of order" and freeze the controller on it (mav fly --garbage).
+          return state_order_.check(m.header().t_ns());
         });
     trajectories_ = runtime::make_subscriber<msg::TrajectoryPubSubType>(
         ctx_.participant, ctx_.topic(runtime::Stream::kTrajectory), "command",
@@ -303,6 +306,7 @@ class ControllerComponent final : public runtime::Component {
   std::int64_t period_ns_;
   std::atomic<std::uint64_t>& rejected_trajectories_;
   std::atomic<std::uint64_t>& rejected_states_;
+  runtime::StampOrder state_order_{10'000'000'000, 20, runtime::StampOrder::Repeat::kAccept};
   std::atomic<std::uint64_t>& failsafe_entries_;
   std::atomic<std::uint64_t>& steps_;
   std::atomic<std::uint64_t>& revisions_;

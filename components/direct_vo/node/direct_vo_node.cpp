@@ -95,7 +95,10 @@ class VoComponent final : public runtime::Component {
           cv_.notify_one();
           if (ctx_.lockstep) process_when_ready();
         },
-        [](const sensor_msgs::msg::Imu& m) { return runtime::check_imu(m); });
+        [this](const sensor_msgs::msg::Imu& m) -> std::optional<std::string> {
+          if (auto bad = runtime::check_imu(m)) return bad;
+          return imu_order_.check(msgconv::stamp_ns(m.header().stamp()));
+        });
     states_ = runtime::make_subscriber<msg::VehicleStatePubSubType>(
         p, ctx_.topic(runtime::Stream::kState), "state",
         [this](const msg::VehicleState& m, const runtime::ReceiveInfo&) {
@@ -122,7 +125,7 @@ class VoComponent final : public runtime::Component {
           for (const double v : m.pos_w_m()) {
             if (!std::isfinite(v)) return "non-finite position";
           }
-          return std::nullopt;
+          return state_order_.check(m.header().t_ns());
         });
     const auto on_jpeg = [this](const sensor_msgs::msg::CompressedImage& m, const runtime::ReceiveInfo&) {
       msgconv::ImageResult r = msgconv::decode_to_gray(m);
@@ -410,6 +413,10 @@ class VoComponent final : public runtime::Component {
   std::atomic<std::uint64_t>& vo_rejected_;
   std::atomic<std::uint64_t>& losses_;
   std::atomic<std::uint64_t>& gyro_refused_;
+  // In order, no more than 10 s ahead: a stamp decades ahead, once taken, would make every true
+  // sample "late" (mav fly --garbage). The state comes twice per instant (camera and IMU update).
+  runtime::StampOrder imu_order_{10'000'000'000};
+  runtime::StampOrder state_order_{10'000'000'000, 20, runtime::StampOrder::Repeat::kAccept};
   std::atomic<std::uint64_t>& inputs_late_;
   runtime::Publisher<msg::VoPosePubSubType> pose_pub_;
   runtime::Publisher<geometry_msgs::msg::PoseStampedPubSubType> pose_stamped_pub_;

@@ -130,7 +130,9 @@ class MapperComponent final : public runtime::Component {
         [this](const msg::VehicleState& m) -> std::optional<std::string> {
           if (m.vehicle_id() != ctx_.vehicle_id) return "state of vehicle '" + m.vehicle_id() + "'";
           if (!all_finite(m.pos_w_m()) || !std::isfinite(m.yaw_rad())) return "non-finite position or yaw";
-          return std::nullopt;
+          // No more than 10 s ahead of the last: one state decades ahead, once taken, would make
+          // every true one "older than the newest" (mav fly --garbage).
+          return state_order_.check(m.header().t_ns());
         });
     if (options_.input == "vo") {
       depth_ = runtime::make_subscriber<msg::DepthMapPubSubType>(
@@ -464,6 +466,7 @@ class MapperComponent final : public runtime::Component {
   std::condition_variable cv_;
   std::optional<PendingDepth> pending_;
   geometry::PoseHistory poses_{4096};        // ~20 s of the 200 Hz state stream
+  runtime::StampOrder state_order_{10'000'000'000, 20, runtime::StampOrder::Repeat::kAccept};
   std::optional<std::pair<std::int64_t, Eigen::Isometry3d>> keyframe_pose_;
   bool state_has_attitude_ = false;  // the state estimator publishes its attitude (quat_w_b)  // (stamp, body pose) of the last keyframe placed
   geometry::PoseHistory truth_poses_{4096};  // truth input: ~20 s of the 200 Hz ground truth

@@ -18,6 +18,7 @@
 #include "mav_runtime/component.hpp"
 #include "mav_runtime/paths.hpp"
 #include "mav_runtime/pubsub.hpp"
+#include "mav_runtime/validators.hpp"
 #include "mav_statePubSubTypes.h"
 #include "nav_msgsPubSubTypes.h"
 #include "planner_node_options.hpp"
@@ -103,7 +104,9 @@ class PlannerComponent final : public runtime::Component {
           for (double v : m.vel_w_mps())
             if (!std::isfinite(v)) return "non-finite velocity";
           if (!std::isfinite(m.yaw_rad())) return "non-finite yaw";
-          return std::nullopt;
+          // No more than 10 s ahead of the last: one state decades ahead, once taken, would make
+          // every true one "old" (mav fly --garbage).
+          return state_order_.check(m.header().t_ns());
         });
     maps_ = runtime::make_subscriber<msg::ObstacleMapPubSubType>(
         p, ctx_.topic(runtime::Stream::kObstacleMap), "bulk",
@@ -332,6 +335,7 @@ class PlannerComponent final : public runtime::Component {
   TrajectoryLibrary library_;
   mutable std::mutex mutex_;
   std::optional<StateSample> state_;
+  runtime::StampOrder state_order_{10'000'000'000, 20, runtime::StampOrder::Repeat::kAccept};
   std::optional<std::int64_t> last_map_t_ns_;
   std::shared_ptr<const MapInput> last_map_;  // guarded by mutex_
   std::int64_t last_plan_t_ns_ = 0;           // guarded by mutex_

@@ -88,23 +88,37 @@ std::optional<std::string> check_range(const sensor_msgs::msg::Range& range) {
   return std::nullopt;
 }
 
+bool StampOrder::follows(std::int64_t last_ns, std::int64_t t_ns) const {
+  if (t_ns <= last_ns) return false;
+  // t_ns > last_ns here, so the difference is positive, but it can exceed INT64_MAX (a stamp
+  // near +2^63 after one near -2^63): taken in uint64, where it always fits (found by
+  // tests/fuzz/fuzz_validators.cpp; the signed subtraction overflowed).
+  const std::uint64_t ahead_ns = static_cast<std::uint64_t>(t_ns) - static_cast<std::uint64_t>(last_ns);
+  return max_jump_ns_ >= 0 && ahead_ns <= static_cast<std::uint64_t>(max_jump_ns_);
+}
+
 std::optional<std::string> StampOrder::check(std::int64_t t_ns) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (any_ && t_ns <= last_ns_) {
+  if (any_ && t_ns == last_ns_ && repeat_ == Repeat::kAccept) return std::nullopt;
+  if (!any_ || follows(last_ns_, t_ns)) {
+    any_ = true;
+    last_ns_ = t_ns;
+    other_count_ = 0;
+    return std::nullopt;
+  }
+  // Refused: does it continue the refused samples' own timeline?
+  other_count_ = other_count_ > 0 && follows(other_last_ns_, t_ns) ? other_count_ + 1 : 1;
+  other_last_ns_ = t_ns;
+  if (reanchor_after_ > 0 && other_count_ >= reanchor_after_) {
+    last_ns_ = t_ns;
+    other_count_ = 0;
+    return std::nullopt;
+  }
+  if (t_ns <= last_ns_) {
     return "stamp " + std::to_string(t_ns) + " ns is not newer than the last one (" + std::to_string(last_ns_) + ")";
   }
-  if (any_) {
-    // t_ns > last_ns_ here, so the difference is positive, but it can exceed INT64_MAX (a stamp
-    // near +2^63 after one near -2^63): taken in uint64, where it always fits (found by
-    // tests/fuzz/fuzz_validators.cpp; the signed subtraction overflowed).
-    const std::uint64_t ahead_ns = static_cast<std::uint64_t>(t_ns) - static_cast<std::uint64_t>(last_ns_);
-    if (max_jump_ns_ < 0 || ahead_ns > static_cast<std::uint64_t>(max_jump_ns_)) {
-      return "stamp jumps " + std::to_string(ahead_ns / 1'000'000) + " ms ahead";
-    }
-  }
-  any_ = true;
-  last_ns_ = t_ns;
-  return std::nullopt;
+  const std::uint64_t ahead_ns = static_cast<std::uint64_t>(t_ns) - static_cast<std::uint64_t>(last_ns_);
+  return "stamp jumps " + std::to_string(ahead_ns / 1'000'000) + " ms ahead";
 }
 
 }  // namespace mav::runtime

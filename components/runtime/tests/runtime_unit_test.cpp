@@ -164,6 +164,36 @@ TEST(Validators, StampOrderRejectsStaleAndDuplicate) {
   EXPECT_EQ(StampOrder::to_ns(2, 5), 2'000'000'005LL);
 }
 
+// One stamp decades ahead accepted first (a faulty peer's) does not lock out the good samples
+// for ever: 20 refused ones that form a timeline of their own replace it; scattered bad ones
+// among them do not (each breaks the run), and a lone bad one later is refused again.
+TEST(Validators, StampOrderReanchorsOnARunOfConsistentRefusedStamps) {
+  const std::int64_t far = 3'000'000'000'000'000'000LL, ms = 1'000'000;
+  StampOrder order(1'000 * ms, 20);
+  EXPECT_FALSE(order.check(far));  // the first sample: nothing to compare it with
+  for (int i = 1; i < 20; ++i) EXPECT_TRUE(order.check(i * 5 * ms)) << i;
+  EXPECT_FALSE(order.check(20 * 5 * ms));  // the 20th of the good timeline: it takes over
+  EXPECT_FALSE(order.check(21 * 5 * ms));
+  EXPECT_TRUE(order.check(far));           // and the bad stamp is refused now
+  EXPECT_FALSE(order.check(22 * 5 * ms));
+
+  StampOrder scattered(1'000 * ms, 3);
+  EXPECT_FALSE(scattered.check(1'000 * ms));
+  EXPECT_TRUE(scattered.check(10 * ms));
+  EXPECT_TRUE(scattered.check(far));  // not a continuation of 10 ms: the run starts again
+  EXPECT_TRUE(scattered.check(20 * ms));
+  EXPECT_TRUE(scattered.check(30 * ms));
+  EXPECT_FALSE(scattered.check(40 * ms));  // three in a row: 20, 30, 40 ms
+}
+
+TEST(Validators, StampOrderCanLetTheSameStampThroughTwice) {
+  StampOrder order(1'000'000'000, 20, StampOrder::Repeat::kAccept);
+  EXPECT_FALSE(order.check(100));
+  EXPECT_FALSE(order.check(100));
+  EXPECT_TRUE(order.check(99));
+  EXPECT_FALSE(order.check(101));
+}
+
 // The gap between two stamps can exceed INT64_MAX; it is measured without overflow (UBSan found
 // the signed subtraction through tests/fuzz/fuzz_validators.cpp).
 TEST(Validators, StampOrderJumpAcrossTheWholeRange) {

@@ -81,7 +81,9 @@ class SimBackend final : public runtime::Component {
               !all_finite(gt.accel_w_mps2())) {
             return "non-finite ground truth";
           }
-          return std::nullopt;
+          // In order, no more than a second ahead: a sample decades ahead, once taken, made every
+          // true one after it "old" and the sensors went silent (found by mav fly --garbage).
+          return truth_order_.check(gt.header().t_ns());
         });
   }
 
@@ -90,12 +92,10 @@ class SimBackend final : public runtime::Component {
  private:
   void on_truth(const msg::GroundTruth& gt) {
     std::lock_guard<std::mutex> lock(mutex_);
-    const std::int64_t t_ns = gt.header().t_ns();
-    // Each time once: a sample can arrive twice (a restarted simulator, a best-effort repeat).
-    if (t_ns > last_t_ns_) {
-      last_t_ns_ = t_ns;
-      publish(suite_.on_truth(to_truth(gt)));
-    }
+    // Each time once and in order (truth_order_, in the validator: a sample can arrive twice, from
+    // a restarted simulator or a best-effort repeat).
+    last_t_ns_ = gt.header().t_ns();
+    publish(suite_.on_truth(to_truth(gt)));
   }
 
   void publish(const SimSensorOutputs& out) {
@@ -140,6 +140,7 @@ class SimBackend final : public runtime::Component {
   double gyro_variance_ = 0.0;
   double accel_variance_ = 0.0;
   std::int64_t last_t_ns_ = -1;
+  runtime::StampOrder truth_order_{1'000'000'000};  // max 1 s ahead of the last truth
   std::atomic<std::uint64_t>* frames_ = nullptr;
   std::atomic<std::uint64_t>* down_frames_ = nullptr;
   runtime::Publisher<sensor_msgs::msg::ImagePubSubType> image_pub_, down_pub_, depth_pub_;

@@ -96,6 +96,18 @@ class SimComponent final : public runtime::Component {
         [this](const msg::AttitudeCommand& c) -> std::optional<std::string> {
           if (c.vehicle_id() != ctx_.vehicle_id) return "command for vehicle '" + c.vehicle_id() + "'";
           if (auto reason = check_command(to_setpoint(c), options_.simulation.guard)) return to_string(*reason);
+          // Stamped by the controller on the simulated clock this node keeps: one from more than
+          // 2 s ago or 1 s ahead is no command for now (a faulty peer's; mav fly --garbage
+          // found such ones flying the vehicle into the ground).
+          std::int64_t now_ns = 0;
+          {
+            std::lock_guard<std::mutex> lock(sim_mutex_);
+            now_ns = sim_.time_ns();
+          }
+          const std::int64_t t_ns = c.header().t_ns();
+          if (t_ns < now_ns - 2'000'000'000LL || t_ns > now_ns + 1'000'000'000LL) {
+            return "command stamped " + std::to_string(t_ns) + " ns, simulated time is " + std::to_string(now_ns) + " ns";
+          }
           return std::nullopt;
         });
     if (options_.mode == "lockstep") {

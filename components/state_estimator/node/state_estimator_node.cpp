@@ -135,14 +135,20 @@ class EstimatorComponent final : public runtime::Component {
     imu_ = runtime::make_subscriber<sensor_msgs::msg::ImuPubSubType>(
         p, ctx_.topic(runtime::Stream::kImu), "imu_history",
         [this](const sensor_msgs::msg::Imu& m, const runtime::ReceiveInfo&) { on_imu(msgconv::to_imu_reading(m)); },
-        [](const sensor_msgs::msg::Imu& m) { return runtime::check_imu(m); });
+        [this](const sensor_msgs::msg::Imu& m) -> std::optional<std::string> {
+          if (auto bad = runtime::check_imu(m)) return bad;
+          return imu_order_.check(msgconv::stamp_ns(m.header().stamp()));
+        });
     range_ = runtime::make_subscriber<sensor_msgs::msg::RangePubSubType>(
         p, ctx_.topic(runtime::Stream::kRange), "sensor_history",
         [this](const sensor_msgs::msg::Range& m, const runtime::ReceiveInfo&) {
           const msgconv::RangeReading r = msgconv::to_range_reading(m);
           enqueue(r.t_ns, RangeInput{r.t_ns, r.range_m});
         },
-        [](const sensor_msgs::msg::Range& m) { return runtime::check_range(m); });
+        [this](const sensor_msgs::msg::Range& m) -> std::optional<std::string> {
+          if (auto bad = runtime::check_range(m)) return bad;
+          return range_order_.check(msgconv::stamp_ns(m.header().stamp()));
+        });
     images_ = runtime::make_subscriber<sensor_msgs::msg::ImagePubSubType>(
         p, ctx_.topic(runtime::Stream::kDownImage), "sensor_history",
         [this](const sensor_msgs::msg::Image& m, const runtime::ReceiveInfo&) {
@@ -155,7 +161,10 @@ class EstimatorComponent final : public runtime::Component {
           const std::int64_t t = msgconv::stamp_ns(m.header().stamp());
           enqueue(t, FrameInput{t, std::move(image.image)});
         },
-        [](const sensor_msgs::msg::Image& m) { return runtime::check_image(m); });
+        [this](const sensor_msgs::msg::Image& m) -> std::optional<std::string> {
+          if (auto bad = runtime::check_image(m)) return bad;
+          return image_order_.check(msgconv::stamp_ns(m.header().stamp()));
+        });
   }
 
   void stop() override {
@@ -399,6 +408,10 @@ class EstimatorComponent final : public runtime::Component {
   mutable std::mutex mutex_;
   std::unique_ptr<StateEstimator> estimator_;
   std::multimap<QueueKey, Input> queue_;
+  // Each stream in order and no more than 10 s ahead of its last sample: one sample stamped
+  // decades ahead, once taken, made every true one after it "not after the previous one" and the
+  // estimator refused them all (found by mav fly --garbage). A longer outage re-anchors.
+  runtime::StampOrder imu_order_{10'000'000'000}, range_order_{10'000'000'000}, image_order_{10'000'000'000};
   std::string checkpoint_path_;
   std::optional<StateCheckpoint> restore_;
   bool catching_up_ = true, replaying_ = false, checkpoint_warned_ = false;

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <deque>
 #include <optional>
+#include <set>
 
 #include <opencv2/core.hpp>
 
@@ -17,6 +18,7 @@
 #include "mav_planningPubSubTypes.h"
 #include "mav_runtime/pubsub.hpp"
 #include "mav_runtime/topics.hpp"
+#include "mav_runtime/validators.hpp"
 #include "mav_simPubSubTypes.h"
 #include "mav_statePubSubTypes.h"
 #include "mav_systemPubSubTypes.h"
@@ -25,6 +27,11 @@
 namespace mav::tools {
 
 namespace {
+
+template <class A>
+bool finite3(const A& v) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
 
 const char* state_name(msg::ComponentState s) {
   switch (s) {
@@ -54,6 +61,14 @@ struct FlightWatch::State {
   std::deque<std::array<double, 4>> recent_truth;
   std::optional<Eigen::Vector2d> truth_origin_xy;
   double next_drift_t_s = 0.0;
+  std::set<std::string> components;
+  // The truth in order, no more than a second ahead of the last (StampOrder re-anchors on a run).
+  runtime::StampOrder truth_order{1'000'000'000};
+
+  /// An event of the simulator's (contact, intervention) stamped within a second of its truth.
+  bool event_in_time(std::int64_t event_t_ns) const {
+    return start_t_ns >= 0 && event_t_ns >= start_t_ns && event_t_ns <= t_ns + 1'000'000'000;
+  }
 };
 
 struct FlightWatch::Subscriptions {
@@ -71,9 +86,11 @@ struct FlightWatch::Subscriptions {
   runtime::Subscriber<msg::VehicleStatePubSubType> state;
 };
 
-FlightWatch::FlightWatch(runtime::Participant& participant, const std::string& vehicle, FlightFramesOptions frames)
+FlightWatch::FlightWatch(runtime::Participant& participant, const std::string& vehicle, FlightFramesOptions frames,
+                         std::vector<std::string> components)
     : state_(std::make_unique<State>(frames)), subs_(std::make_unique<Subscriptions>()) {
   State& s = *state_;
+  s.components = std::set<std::string>(components.begin(), components.end());
   const auto topic = [&](runtime::Stream stream) { return runtime::topic_name(vehicle, stream); };
   using evaluation::PipelineStage;
   const auto stage = [&s](PipelineStage st, std::int64_t frame_t_ns, const runtime::ReceiveInfo& info) {
@@ -83,8 +100,13 @@ FlightWatch::FlightWatch(runtime::Participant& participant, const std::string& v
 
   subs_->truth = runtime::make_subscriber<msg::GroundTruthPubSubType>(
       participant, topic(runtime::Stream::kGroundTruth), "truth",
-      [&s](const msg::GroundTruth& g, const runtime::ReceiveInfo& info) {
+      [&s, vehicle](const msg::GroundTruth& g, const runtime::ReceiveInfo& info) {
         std::lock_guard<std::mutex> lock(s.mutex);
+        if (g.vehicle_id() != vehicle || !finite3(g.pos_w_m()) || !std::isfinite(g.quat_w_b()[3]) ||
+            s.truth_order.check(g.header().t_ns())) {
+          ++s.r.rejected_samples;
+          return;
+        }
         const Eigen::Vector2d xy(g.pos_w_m()[0], g.pos_w_m()[1]);
         if (s.start_t_ns < 0) {
           s.start_t_ns = g.header().t_ns();
@@ -113,15 +135,25 @@ FlightWatch::FlightWatch(runtime::Participant& participant, const std::string& v
       });
   subs_->contacts = runtime::make_subscriber<msg::CollisionEventPubSubType>(
       participant, topic(runtime::Stream::kCollision), "event",
-      [&s](const msg::CollisionEvent& c, const runtime::ReceiveInfo&) {
+      [&s, vehicle](const msg::CollisionEvent& c, const runtime::ReceiveInfo&) {
         std::lock_guard<std::mutex> lock(s.mutex);
+        if (c.vehicle_id() != vehicle || !finite3(c.pos_w_m()) || !std::isfinite(c.speed_mps()) ||
+            !s.event_in_time(c.header().t_ns())) {
+          ++s.r.rejected_samples;
+          return;
+        }
         s.r.contacts.push_back({c.header().t_ns(), Eigen::Vector2d(c.pos_w_m()[0], c.pos_w_m()[1]), c.speed_mps(),
                                 s.r.progress.distance_m});
       });
   subs_->interventions = runtime::make_subscriber<msg::InterventionEventPubSubType>(
       participant, topic(runtime::Stream::kIntervention), "event",
-      [&s](const msg::InterventionEvent& e, const runtime::ReceiveInfo&) {
+      [&s, vehicle](const msg::InterventionEvent& e, const runtime::ReceiveInfo&) {
         std::lock_guard<std::mutex> lock(s.mutex);
+        if (e.vehicle_id() != vehicle || !finite3(e.pos_w_m()) || !std::isfinite(e.speed_mps()) ||
+            !std::isfinite(e.autonomous_distance_m()) || !s.event_in_time(e.header().t_ns())) {
+          ++s.r.rejected_samples;
+          return;
+        }
         const char* reason = e.reason() == msg::INTERVENTION_CONTACT     ? "contact"
                              : e.reason() == msg::INTERVENTION_CLEARANCE ? "clearance"
                              : e.reason() == msg::INTERVENTION_STUCK     ? "stuck"
@@ -131,8 +163,13 @@ FlightWatch::FlightWatch(runtime::Participant& participant, const std::string& v
       });
   subs_->health = runtime::make_subscriber<msg::HeartbeatPubSubType>(
       participant, topic(runtime::Stream::kHeartbeat), "status",
-      [&s](const msg::Heartbeat& hb, const runtime::ReceiveInfo&) {
+      [&s, vehicle](const msg::Heartbeat& hb, const runtime::ReceiveInfo&) {
         std::lock_guard<std::mutex> lock(s.mutex);
+        if (hb.vehicle_id() != vehicle || (!s.components.empty() && !s.components.count(hb.component_name())) ||
+            !std::isfinite(hb.cpu_percent())) {
+          ++s.r.rejected_samples;
+          return;
+        }
         if (hb.state() == msg::COMPONENT_STOPPING) return;  // the flight's end, not its health
         ComponentHealth& h = s.r.health[hb.component_name()];
         h.state = state_name(hb.state());

@@ -62,7 +62,10 @@ struct FlightProgress {
 class FlightWatch {
  public:
   /// Subscribes to vehicle `vehicle`'s topics on `participant` (which must outlive this).
-  FlightWatch(runtime::Participant& participant, const std::string& vehicle, FlightFramesOptions frames = {});
+  /// `components`: the processes of the flight; a heartbeat of any other name is refused (a
+  /// faulty or hostile peer's). Empty: any name.
+  FlightWatch(runtime::Participant& participant, const std::string& vehicle, FlightFramesOptions frames = {},
+              std::vector<std::string> components = {});
   ~FlightWatch();
   FlightWatch(const FlightWatch&) = delete;
   FlightWatch& operator=(const FlightWatch&) = delete;
@@ -88,6 +91,9 @@ class FlightWatch {
     double realtime_factor = 0.0;
     std::vector<FlightFrame> frames;
     EstimateDrift drift;
+    /// Samples the watch refused: another vehicle's, non-finite, out of order or beyond the
+    /// simulator's clock, heartbeats of no process of the flight (mav fly --garbage sends them).
+    std::uint64_t rejected_samples = 0;
   };
   Result finish();
 

@@ -130,6 +130,8 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
         "so it would wait for a killed one for ever (and lockstep components are never restarted)");
   }
   FaultInjector faults(req.faults, processes);
+  std::vector<std::string> process_names;  // the heartbeats the watch takes
+  for (const launch::ProcessSpec& p : processes) process_names.push_back(p.name);
   if (req.dry_run) {
     for (const launch::ProcessSpec& p : processes) {
       std::string line;
@@ -157,7 +159,14 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   if (!req.link.empty()) dds.transport = "lossy-udp";          // (from no host: never emulated itself)
   dds.qos_file = req.qos_file;
   ToolParticipant tool(dds, "fly mission");
-  FlightWatch watch(*tool.participant, deploy.vehicle);
+  FlightWatch watch(*tool.participant, deploy.vehicle, {}, process_names);
+  // Its own participant: what it sends reaches the harness's watch like any other reader.
+  std::unique_ptr<ToolParticipant> garbage_participant;
+  std::unique_ptr<GarbageInjector> garbage;
+  if (req.garbage) {
+    garbage_participant = std::make_unique<ToolParticipant>(dds, "fly garbage");
+    garbage = std::make_unique<GarbageInjector>(*garbage_participant->participant, deploy.vehicle, *req.garbage);
+  }
   std::unique_ptr<FaultWatch> fault_watch;
   if (!faults.empty()) fault_watch = std::make_unique<FaultWatch>(*tool.participant, deploy.vehicle);
 
@@ -192,6 +201,11 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
                    wall_s, p.sim_s, p.autonomous_m, m.distance_m, p.interventions, p.contacts);
     }
     if (fault_watch && p.have_truth) faults.poll(p.sim_s, fault_watch->sim_now_ns(), supervisor);
+    if (garbage && !garbage->started() && p.have_truth && p.sim_s >= req.garbage->start_sim_s) {
+      garbage->start();
+      std::cerr << "garbage: " << req.garbage->rate_hz << " bad samples per second onto every topic from t = "
+                << p.sim_s << " s\n";
+    }
     if (req.end_after_faults && faults.finished(p.sim_s, req.fault_settle_s)) {
       end_reason = "fault schedule done";
       break;
@@ -225,6 +239,7 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
     fault_outcomes = faults.outcomes(fault_watch->timeline());
     fault_watch.reset();
   }
+  if (garbage) garbage->stop();
   supervisor.request_stop();
   runner.join();
   bool all_clean = true;
@@ -286,6 +301,8 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
                    {"counters", h.counters}};
   }
   j["components"] = comps;
+  if (garbage) j["garbage"] = garbage->summary();
+  j["harness_rejected_samples"] = r.rejected_samples;
   if (!req.faults.empty()) {
     nlohmann::ordered_json fj = faults_json(fault_outcomes, req.max_resume_s);
     std::size_t k = 0;
@@ -456,6 +473,18 @@ void add_fly_mission_options(CLI::App& fly) {
                  "rate_mbps=10,burst=3 (every host on lossy-udp)");
   fly.add_option("--qos", r.qos_file, "Fast DDS XML profiles (default config/qos/profiles.xml)")
       ->check(CLI::ExistingFile);
+  fly.add_option_function<std::string>(
+         "--garbage",
+         [flags](const std::string& spec) {
+           try {
+             flags->request.garbage = parse_garbage_spec(spec);
+           } catch (const std::invalid_argument& e) {
+             throw CLI::ValidationError("--garbage", e.what());
+           }
+         },
+         "publish bad samples onto every topic from START_S (default 5) simulated seconds on: RATE_HZ[@START_S] per "
+         "topic, raw garbage and type-correct absurd samples (NaN, huge, wrong sizes, far stamps) in turn")
+      ->type_name("RATE_HZ[@START_S]");
   fly.add_flag("--view", r.view,
                "start the live viewer on the base station (free ports) and print its page's URL and the "
                "Foxglove WebSocket's");

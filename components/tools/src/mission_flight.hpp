@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "garbage_injector.hpp"
 #include "mav_evaluation/fault_plan.hpp"
 
 namespace mav::tools {
@@ -28,6 +29,8 @@ struct MissionFlightRequest {
   bool lockstep = false;               ///< the simulator waits for every component at every step
   bool record = false;                 ///< every topic into <out>/flight.mcap (the recorder component)
   bool view = false;                   ///< the live viewer on the base station; its page's URL is printed
+  /// Bad samples onto every topic from start_sim_s on (garbage_injector.hpp); empty: none.
+  std::optional<GarbageOptions> garbage;
   /// Faults sent through the launcher at their simulated times (realtime flights only: a
   /// lockstep simulator would wait for the killed component for ever).
   std::vector<evaluation::FaultSpec> faults;

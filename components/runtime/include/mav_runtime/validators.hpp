@@ -26,10 +26,21 @@ std::optional<std::string> check_range(const sensor_msgs::msg::Range& range);
 std::uint32_t bytes_per_pixel(const std::string& encoding);
 
 /// Rejects a stamp that is not newer than the last accepted one (duplicated, stale or
-/// reordered samples), and one further than `max_future_ns` ahead of the last. Thread-safe.
+/// reordered samples), and one further than `max_jump_ns` ahead of the last. Thread-safe.
+///
+/// One bad stamp accepted first (a sample decades ahead from a faulty peer, before any good one)
+/// would otherwise make every good sample after it "not newer", for ever. So the stamps it
+/// refuses are watched too: `reanchor_after` refused samples in a row that form a timeline of
+/// their own (each newer than the one before, by no more than max_jump_ns) replace the old one —
+/// the same rule lets a restarted source (a simulator back at t = 0) through.
 class StampOrder {
  public:
-  explicit StampOrder(std::int64_t max_jump_ns = 60'000'000'000LL) : max_jump_ns_(max_jump_ns) {}
+  /// Repeat::kAccept: a stamp equal to the last is let through (streams that send one state
+  /// twice, from the camera and the IMU update of the same instant).
+  enum class Repeat { kRefuse, kAccept };
+  explicit StampOrder(std::int64_t max_jump_ns = 60'000'000'000LL, int reanchor_after = 20,
+                      Repeat repeat = Repeat::kRefuse)
+      : max_jump_ns_(max_jump_ns), reanchor_after_(reanchor_after), repeat_(repeat) {}
   std::optional<std::string> check(std::int64_t t_ns);
   static std::int64_t to_ns(std::int32_t sec, std::uint32_t nanosec) {
     return static_cast<std::int64_t>(sec) * 1'000'000'000LL + nanosec;
@@ -37,9 +48,17 @@ class StampOrder {
 
  private:
   std::mutex mutex_;
+  /// True when `t_ns` is newer than `last_ns` by no more than max_jump_ns_ (no overflow).
+  bool follows(std::int64_t last_ns, std::int64_t t_ns) const;
+
   std::int64_t max_jump_ns_;
+  int reanchor_after_;
+  Repeat repeat_;
   bool any_ = false;
   std::int64_t last_ns_ = 0;
+  // The refused samples' own timeline: its newest stamp and how many in a row follow it.
+  std::int64_t other_last_ns_ = 0;
+  int other_count_ = 0;
 };
 
 }  // namespace mav::runtime
