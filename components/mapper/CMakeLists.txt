@@ -11,7 +11,7 @@ mav_add_library(mav_mapper_core
     src/scratch_grid.cpp
     src/octree_ops.cpp
     src/multi_hypothesis_map.cpp
-  DEPS mav_config Eigen3::Eigen opencv_core octomap)
+  DEPS mav_config mav_files Eigen3::Eigen opencv_core octomap)
 
 mav_add_library(mav_mapper_sim
   SOURCES src/sim/mapper_bench.cpp

@@ -11,7 +11,7 @@ mav_add_library(mav_planner_core
     src/planner.cpp
     src/synthetic_forest.cpp
     src/planner_bench.cpp
-  DEPS mav_config Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs)
+  DEPS mav_config mav_files Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs)
 
 # The node: build/bin/mav_planner.
 mav_add_component(planner SOURCES node/planner_node.cpp node/planner_node_options.cpp DEPS mav_planner_core)

@@ -6,9 +6,9 @@
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto GLOBAL)
 
 mav_add_library(mav_security
-  SOURCES src/access_table.cpp src/atomic_file.cpp src/check.cpp src/documents.cpp src/init.cpp
-          src/layout.cpp src/openssl_util.cpp src/options.cpp
-  DEPS mav_config OpenSSL::Crypto)
+  SOURCES src/access_table.cpp src/check.cpp src/documents.cpp src/init.cpp
+          src/layout.cpp src/openssl_util.cpp src/options.cpp src/text_file.cpp
+  DEPS mav_config mav_files OpenSSL::Crypto)
 
 if(MAV_BUILD_TESTS)
   mav_add_test(security_unit_test SOURCES tests/access_table_test.cpp tests/init_check_test.cpp

@@ -12,7 +12,7 @@ mav_add_library(mav_state_estimator_core
     src/velocity_filter.cpp
     src/state_estimator.cpp
     src/state_checkpoint.cpp
-  DEPS mav_config Eigen3::Eigen opencv_core opencv_imgproc opencv_video)
+  DEPS mav_config mav_files Eigen3::Eigen opencv_core opencv_imgproc opencv_video)
 
 add_library(mav_state_estimator_eval STATIC eval/src/estimator_eval.cpp)
 target_include_directories(mav_state_estimator_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/eval/include)

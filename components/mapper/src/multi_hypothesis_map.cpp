@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "mav_files/atomic_file.hpp"
 #include "octree_ops.hpp"
 #include "scratch_grid.hpp"
 
@@ -241,17 +242,15 @@ void MultiHypothesisMap::save_bt(const std::string& dir) const {
   for (Hypothesis h : kAllHypotheses) {
     const std::string stem = hypothesis_name(h);
     const fs::path final_path = fs::path(dir) / (stem + ".bt");
-    fs::path tmp_path = fs::path(dir) / stem;
-    tmp_path += ".bt.tmp";  // same directory: the rename below stays within one file system
-    if (!tree(h).writeBinaryConst(tmp_path.string())) {
-      fs::remove(tmp_path, ec);
-      throw std::runtime_error("MultiHypothesisMap::save_bt: cannot write " + tmp_path.string());
+    // octovis or a restarted mapper never opens half a map: a temporary beside it, then a rename.
+    files::AtomicFileWriter file(final_path);
+    if (!tree(h).writeBinaryConst(file.tmp_path().string())) {
+      throw std::runtime_error("MultiHypothesisMap::save_bt: cannot write " + final_path.string());
     }
-    fs::rename(tmp_path, final_path, ec);  // atomic within one file system
-    if (ec) {
-      fs::remove(tmp_path, ec);
-      throw std::runtime_error("MultiHypothesisMap::save_bt: cannot rename to " + final_path.string() + ": " +
-                               ec.message());
+    try {
+      file.commit();
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(std::string("MultiHypothesisMap::save_bt: ") + e.what());
     }
   }
 }

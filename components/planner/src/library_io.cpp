@@ -1,7 +1,5 @@
 #include "mav_planner/library_io.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -12,6 +10,8 @@
 #include <set>
 #include <sstream>
 #include <vector>
+
+#include "mav_files/atomic_file.hpp"
 
 namespace mav::planner {
 
@@ -380,24 +380,10 @@ void save_library(const std::string& path, const TrajectoryLibrary& library) {
                                  " trajectories, options say " + std::to_string(library.options.budget) + ")");
   }
   const std::string text = library_to_text(library);
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw LibraryError(path, "cannot write: failed to create temporary file " + tmp);
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw LibraryError(path, "cannot write: writing temporary file " + tmp + " failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ec2;
-    std::filesystem::remove(tmp, ec2);
-    throw LibraryError(path, "cannot write: rename from " + tmp + " failed: " + ec.message());
+  try {
+    files::write_file_atomically(path, text);
+  } catch (const std::runtime_error& e) {
+    throw LibraryError(path, std::string("cannot write: ") + e.what());
   }
 }
 

@@ -10,6 +10,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "mav_files/atomic_file.hpp"
+
 namespace mav::planner {
 
 namespace {
@@ -104,13 +106,19 @@ void plot_library_png(const TrajectoryLibrary& lib, const std::string& png_path,
                 lib.options.speed_mps, lib.min_pairwise_distance_m);
   cv::putText(img, kappa, {10, 44}, cv::FONT_HERSHEY_SIMPLEX, 0.5, text, 1, cv::LINE_AA);
 
+  files::AtomicFileWriter file(png_path);  // a viewer never opens half a PNG
   bool ok = false;
   try {
-    ok = cv::imwrite(png_path, img);
+    ok = cv::imwrite(file.tmp_path().string(), img);
   } catch (const cv::Exception& e) {
     throw std::runtime_error("plot_library_png: cannot write " + png_path + ": " + e.what());
   }
   if (!ok) throw std::runtime_error("plot_library_png: cannot write " + png_path);
+  try {
+    file.commit();
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("plot_library_png: ") + e.what());
+  }
 }
 
 }  // namespace mav::planner

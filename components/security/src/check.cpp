@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <ctime>
 
-#include "atomic_file.hpp"
+#include "text_file.hpp"
 #include "mav_security/access_table.hpp"
 #include "mav_security/layout.hpp"
 #include "openssl_util.hpp"

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
-#include "atomic_file.hpp"
+#include "mav_files/atomic_file.hpp"
 #include "mav_security/access_table.hpp"
 #include "mav_security/documents.hpp"
 #include "mav_security/layout.hpp"
@@ -99,7 +99,9 @@ SecurityInitResult init_security(const SecurityInitOptions& options) {
   // Host folders 0700: they hold the host's private key.
   for (const auto& host : options.hosts) make_directory(dir / host, 0700);
   for (const auto& f : files) {
-    detail::write_file_atomically(f.path, f.content, f.mode);
+    // Exact mode (0600 until then: a private key is never readable by others, not even briefly)
+    // and fsync: credentials must survive a power cut of the ground station too.
+    files::write_file_atomically(f.path, f.content, {.mode = f.mode, .sync = true});
     result.files.push_back(f.path);
   }
   return result;

@@ -2,10 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "mav_files/atomic_file.hpp"
 
 namespace mav::state_estimator {
 
@@ -15,21 +16,17 @@ constexpr int kVersion = 1;
 }  // namespace
 
 void write_checkpoint(const std::string& path, const StateCheckpoint& c) {
-  const std::string tmp = path + ".tmp";
   char line[512];
   const Eigen::Quaterniond q = c.q_world_body.normalized();
   std::snprintf(line, sizeof line, "%s %d %lld %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", kMagic,
                 kVersion, static_cast<long long>(c.t_ns), c.pos_w_m.x(), c.pos_w_m.y(), c.pos_w_m.z(), c.vel_w_mps.x(),
                 c.vel_w_mps.y(), c.vel_w_mps.z(), q.x(), q.y(), q.z(), q.w());
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << line;
-    out.flush();
-    if (!out) throw std::runtime_error("state checkpoint " + tmp + ": cannot write");
+  try {
+    // A restarted estimator reads it at once: never half a line (temporary beside it + rename).
+    files::write_file_atomically(path, line);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("state checkpoint ") + e.what());
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("state checkpoint " + path + ": cannot rename " + tmp + ": " + ec.message());
 }
 
 std::optional<StateCheckpoint> read_checkpoint(const std::string& path) {

@@ -23,7 +23,11 @@ TEST(StateCheckpoint, RoundTripsEveryBit) {
   c.vel_w_mps = {1.4999999, 0.1 / 3.0, -1e-9};
   c.q_world_body = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.1, 0.2, 1.0).normalized()));
   write_checkpoint(path, c);
-  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));  // renamed into place
+  std::string tmp_prefix(".");  // renamed into place: no ".ckpt_round_trip_<pid>.tmp-..." beside it
+  tmp_prefix.append(std::filesystem::path(path).filename().string()).append(".tmp");
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(path).parent_path())) {
+    EXPECT_NE(e.path().filename().string().rfind(tmp_prefix, 0), 0u) << e.path();
+  }
   const auto back = read_checkpoint(path);
   ASSERT_TRUE(back.has_value());
   EXPECT_EQ(back->t_ns, c.t_ns);

@@ -24,7 +24,8 @@ struct StateCheckpoint {
   Eigen::Quaterniond q_world_body = Eigen::Quaterniond::Identity();
 };
 
-/// Writes `path` (via path + ".tmp" and a rename). Throws std::runtime_error naming the file.
+/// Writes `path` (via a temporary beside it and a rename, mav_files). Throws std::runtime_error
+/// naming the file and the system error.
 void write_checkpoint(const std::string& path, const StateCheckpoint& checkpoint);
 
 /// The checkpoint in `path`; nothing when there is none. Throws std::runtime_error naming the file
