@@ -11,7 +11,7 @@ mav_add_library(mav_evaluation_core
     src/pipeline_latency.cpp
     src/fault_plan.cpp
     src/fault_outcome.cpp
-  DEPS mav_config Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs)
+  DEPS mav_config mav_files Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs)
 
 if(MAV_BUILD_TESTS)
   mav_add_test(evaluation_test

@@ -27,7 +27,7 @@ add_library(mav_runtime STATIC
 target_include_directories(mav_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(mav_runtime PUBLIC mav_config mav_idl mav_link mav_link_fec fastrtps fastcdr Threads::Threads CLI11::CLI11
-                                  PRIVATE tinyxml2 mav_security)
+                                  PRIVATE tinyxml2 mav_security mav_files)
 target_compile_definitions(mav_runtime PRIVATE MAV_SOURCE_DIR_PATH="${CMAKE_SOURCE_DIR}")
 
 if(MAV_BUILD_TESTS)

@@ -26,7 +26,7 @@ mav_add_library(mav_sensors_core
     src/export_euroc_writer.cpp
     src/export_tum_writer.cpp
     src/dataset_export.cpp
-  DEPS mav_config mav_common mav_world_core ${OpenCV_LIBS} Eigen3::Eigen)
+  DEPS mav_config mav_common mav_files mav_world_core ${OpenCV_LIBS} Eigen3::Eigen)
 
 # The node: build/bin/mav_sensors.
 mav_add_component(sensors

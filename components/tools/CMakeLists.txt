@@ -3,7 +3,7 @@
 # without DDS): campaign file, pooling, Fig. 6 example frames, the HTML report.
 mav_add_library(mav_tools_reports
   SOURCES src/campaign.cpp src/flight_frames.cpp src/flight_report.cpp
-  DEPS mav_config mav_evaluation_core mav_sensors_core nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
+  DEPS mav_config mav_evaluation_core mav_files mav_sensors_core nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc)
 target_include_directories(mav_tools_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 add_executable(mav
@@ -41,7 +41,7 @@ add_executable(mav
   src/vo_sequence.cpp)
 target_link_libraries(mav PRIVATE mav_tools_reports mav_msgconv mav_runtime mav_runtime_bench mav_introspection mav_launch mav_sensors_core mav_sim_core mav_world_core
                       mav_evaluation_core mav_geometry_core mav_controller_eval mav_direct_vo_core mav_direct_vo_sim mav_planner_core mav_mapper_sim mav_state_estimator_eval mav_security
-                      mav_mcap mav_topic_recorder nlohmann_json::nlohmann_json CLI11::CLI11 yaml-cpp)
+                      mav_files mav_mcap mav_topic_recorder nlohmann_json::nlohmann_json CLI11::CLI11 yaml-cpp)
 
 
 if(MAV_BUILD_TESTS)

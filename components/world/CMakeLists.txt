@@ -23,7 +23,7 @@ mav_add_library(mav_world_core
     src/lens_blur.cpp
     src/camera_renderer.cpp
     src/render_bench.cpp
-  DEPS mav_config Eigen3::Eigen ${OpenCV_LIBS})
+  DEPS mav_config mav_files Eigen3::Eigen ${OpenCV_LIBS})
 # The renderer's inner loops are written branch-free so GCC vectorises them. Two defaults
 # stop it: errno from sqrt (arguments are clamped to >= 0, so it is never set) and the
 # assumption that FP operations may trap (nothing here unmasks FP exceptions). Neither flag

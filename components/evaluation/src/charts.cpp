@@ -9,6 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "mav_files/atomic_file.hpp"
+
 namespace mav::evaluation {
 
 namespace {
@@ -264,13 +266,19 @@ cv::Mat draw_line_plot(const LinePlot& plot, cv::Size size_px) {
 }
 
 void write_png(const std::string& path, const cv::Mat& image) {
+  files::AtomicFileWriter file(path);  // a report page never shows half a chart
   bool ok = false;
   try {
-    ok = cv::imwrite(path, image);
+    ok = cv::imwrite(file.tmp_path().string(), image);
   } catch (const cv::Exception&) {
     ok = false;
   }
   if (!ok) throw std::runtime_error("cannot write PNG " + path);
+  try {
+    file.commit();
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("cannot write PNG ") + e.what());
+  }
 }
 
 }  // namespace mav::evaluation

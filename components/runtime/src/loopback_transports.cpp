@@ -17,6 +17,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "mav_files/atomic_file.hpp"
 #include "mav_runtime/link_hosts.hpp"
 
 namespace mav::runtime {
@@ -92,9 +93,11 @@ int fresh_shm_participant_id(int domain_id, const eprosima::fastdds::dds::Domain
   for (int k = 0; k < limit; ++k) {
     const int id = ((next % limit) + limit + k) % limit;
     if (exists(metatraffic_unicast_port(domain_id, id, p)) || exists(user_unicast_port(domain_id, id, p))) continue;
-    if (FILE* f = std::fopen(counter_path.c_str(), "w")) {
-      std::fprintf(f, "%d\n", id + 1);
-      std::fclose(f);
+    // Replaced whole: a process starting at the same instant reads the old id or the new one,
+    // never an empty file. Best effort, as before (a read-only /tmp only loses the rotation).
+    try {
+      files::write_file_atomically(counter_path, std::to_string(id + 1) + "\n");
+    } catch (const std::runtime_error&) {
     }
     return id;
   }

@@ -16,6 +16,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "../tests/forest_sequence.hpp"
+#include "mav_world/top_down.hpp"
 
 namespace {
 
@@ -73,7 +74,7 @@ void write_picture(const st::ForestResult& r, const std::string& path) {
           rel <= 0.2 ? cv::Vec3b(0, 200, 0) : (ze < zt ? cv::Vec3b(0, 0, 255) : cv::Vec3b(255, 0, 0));
     }
   }
-  cv::imwrite(path, vis);
+  mav::world::write_png(path, vis);  // temporary beside it, then a rename
 }
 
 }  // namespace

@@ -25,6 +25,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "../tests/forest_sequence.hpp"
+#include "mav_world/top_down.hpp"
 
 namespace {
 
@@ -190,7 +191,7 @@ int main(int argc, char** argv) {
           const int t = tags.ptr<std::uint8_t>()[k];
           if (t != kNone) vis.ptr<cv::Vec3b>()[k] = col[t];
         }
-        cv::imwrite(png_prefix + std::to_string(kf) + ".png", vis);
+        mav::world::write_png(png_prefix + std::to_string(kf) + ".png", vis);  // temporary, then a rename
       }
       if (std::getenv("TRACE_ROW") && kf == static_cast<std::size_t>(std::atoi(std::getenv("TRACE_KF_OLD")))) {
         const int row = std::atoi(std::getenv("TRACE_ROW"));

@@ -11,6 +11,7 @@
 #include "deterministic_rng.hpp"
 #include "euroc_csv.hpp"
 #include "mav_config/config.hpp"
+#include "mav_files/atomic_file.hpp"
 #include "mav_sensors/dataset_error.hpp"
 #include "synthetic_scene.hpp"
 
@@ -29,10 +30,11 @@ void check(bool ok, const std::string& key, const std::string& expected, double 
 }
 
 void write_file(const fs::path& path, const std::string& content) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << content;
-  out.close();
-  if (!out) throw DatasetError(path.string(), 0, "a writable file", "cannot write it");
+  try {
+    files::write_file_atomically(path, content);  // temporary beside it, then a rename
+  } catch (const std::runtime_error& e) {
+    throw DatasetError(path.string(), 0, "a writable file", e.what());
+  }
 }
 
 std::string transform_yaml(const Eigen::Isometry3d& T) {
@@ -176,13 +178,19 @@ void write_synthetic_euroc(const SyntheticOptions& options, const std::string& r
     T_world_body.translation() = s.p_world_body_m;
     const std::string name = std::to_string(t_ns) + ".png";
     const fs::path png = cam / "data" / name;
+    files::AtomicFileWriter file(png);
     bool written = false;
     try {
-      written = cv::imwrite(png.string(), scene.render(T_world_body * T_body_cam), png_params);
+      written = cv::imwrite(file.tmp_path().string(), scene.render(T_world_body * T_body_cam), png_params);
     } catch (const cv::Exception& e) {
       throw DatasetError(png.string(), 0, "a writable PNG file", e.what());
     }
     if (!written) throw DatasetError(png.string(), 0, "a writable PNG file", "cannot write it");
+    try {
+      file.commit();
+    } catch (const std::runtime_error& e) {
+      throw DatasetError(png.string(), 0, "a writable PNG file", e.what());
+    }
     frames_csv += std::to_string(t_ns) + "," + name + "\n";
   }
   write_file(cam / "data.csv", frames_csv);

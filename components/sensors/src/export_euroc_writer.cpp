@@ -148,7 +148,7 @@ class EurocWriter final : public ExportWriter {
  private:
   fs::path mav0_;
   int png_compression_;
-  std::ofstream frames_, depth_, imu_, truth_;
+  OutputFile frames_, depth_, imu_, truth_;
   cv::Mat depth_u16_;
   std::size_t valid_ = 0, beyond_ = 0;
 };

@@ -19,32 +19,45 @@ void create_folder(const fs::path& dir) {
   if (ec) throw DatasetError(dir.string(), 0, "a folder that can be created", ec.message());
 }
 
-std::ofstream open_output(const fs::path& path) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw DatasetError(path.string(), 0, "a writable file", "cannot create it");
-  return out;
+OutputFile::OutputFile(const fs::path& path) : file_(path), out_(file_.tmp_path(), std::ios::binary | std::ios::trunc) {
+  if (!out_) throw DatasetError(path.string(), 0, "a writable file", "cannot create it");
 }
 
-void close_output(std::ofstream& out, const fs::path& path) {
-  out.close();
-  if (!out) throw DatasetError(path.string(), 0, "a writable file", "a write error (disk full?)");
+OutputFile open_output(const fs::path& path) { return OutputFile(path); }
+
+void close_output(OutputFile& out, const fs::path& path) {
+  out.out_.close();
+  if (!out.out_) throw DatasetError(path.string(), 0, "a writable file", "a write error (disk full?)");
+  try {
+    out.file_.commit();
+  } catch (const std::exception& e) {
+    throw DatasetError(path.string(), 0, "a writable file", e.what());
+  }
 }
 
 void write_text_file(const fs::path& path, const std::string& content) {
-  std::ofstream out = open_output(path);
-  out << content;
-  close_output(out, path);
+  try {
+    files::write_file_atomically(path, content);
+  } catch (const std::runtime_error& e) {
+    throw DatasetError(path.string(), 0, "a writable file", e.what());
+  }
 }
 
 void write_png_file(const fs::path& path, const cv::Mat& image, int compression) {
   const std::vector<int> params = {cv::IMWRITE_PNG_COMPRESSION, compression};
+  files::AtomicFileWriter file(path);
   bool written = false;
   try {
-    written = cv::imwrite(path.string(), image, params);
+    written = cv::imwrite(file.tmp_path().string(), image, params);
   } catch (const cv::Exception& e) {
     throw DatasetError(path.string(), 0, "a writable PNG file", e.what());
   }
   if (!written) throw DatasetError(path.string(), 0, "a writable PNG file", "cannot write it");
+  try {
+    file.commit();
+  } catch (const std::runtime_error& e) {
+    throw DatasetError(path.string(), 0, "a writable PNG file", e.what());
+  }
 }
 
 std::string transform_yaml_block(const std::string& key, const Eigen::Isometry3d& T) {

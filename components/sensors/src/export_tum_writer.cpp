@@ -106,7 +106,7 @@ class TumWriter final : public ExportWriter {
   int png_compression_;
   cv::Mat depth_u16_;
   std::size_t valid_ = 0, beyond_ = 0;
-  std::ofstream rgb_, depth_, truth_, accel_;
+  OutputFile rgb_, depth_, truth_, accel_;
 };
 
 }  // namespace

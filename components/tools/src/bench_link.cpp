@@ -45,6 +45,7 @@
 #include <vector>
 
 #include "mav_evaluation/percentiles.hpp"
+#include "mav_files/atomic_file.hpp"
 #include "mav_planningPubSubTypes.h"
 #include "mav_runtime/link_emulation.hpp"
 #include "mav_runtime/participant.hpp"
@@ -470,7 +471,7 @@ int run_link_bench(const LinkBenchFlags& flags) {
     default_file.path = (std::filesystem::temp_directory_path() /
                          ("mav_bench_link_default_" + std::to_string(::getpid()) + ".xml"))
                             .string();
-    std::ofstream(default_file.path) << default_profiles_xml(tuned_file);
+    files::write_file_atomically(default_file.path, default_profiles_xml(tuned_file));
     qos_file = default_file.path;
   }
   auto profile_of = [&](runtime::Stream s) {

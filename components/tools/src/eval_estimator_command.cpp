@@ -8,13 +8,14 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "config_path.hpp"
 #include "eval_command.hpp"
 #include "mav_evaluation/charts.hpp"
+#include "mav_files/atomic_file.hpp"
 #include "mav_state_estimator_eval/estimator_eval.hpp"
 
 namespace mav::tools {
@@ -46,7 +47,7 @@ void write_outputs(const EvalEstimatorFlags& flags, const state_estimator::Estim
   vel.y_label = "error [m/s]";
   evaluation::LineSeries err{"velocity error", {}, {}};
   err.thickness_px = 1;
-  std::ofstream csv(flags.out + "/estimator_samples.csv");
+  std::ostringstream csv;
   csv << "t_s,px_est,py_est,pz_est,px_true,py_true,pz_true,vx_est,vy_est,vz_est,vx_true,vy_true,vz_true,h_est,h_true,"
          "yaw_err_rad,vel_sigma_xy_mps,inliers\n";
   for (const auto& s : r.samples) {
@@ -64,6 +65,7 @@ void write_outputs(const EvalEstimatorFlags& flags, const state_estimator::Estim
     csv << ',' << s.height_est_m << ',' << s.height_true_m << ',' << s.yaw_err_rad << ',' << s.vel_sigma_xy_mps << ','
         << s.inliers << '\n';
   }
+  files::write_file_atomically(flags.out + "/estimator_samples.csv", csv.str());
   top.series = {truth, est};
   vel.series = {err};
   evaluation::write_png(flags.out + "/estimator_top_down.png", evaluation::draw_line_plot(top, cv::Size(1100, 500)));

@@ -12,13 +12,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 
 #include "config_path.hpp"
 #include "eval_command.hpp"
 #include "mav_evaluation/charts.hpp"
+#include "mav_files/atomic_file.hpp"
 #include "mav_evaluation/fault_plan.hpp"
 #include "mav_introspection/cdr_decoder.hpp"
 #include "mav_introspection/idl_schema.hpp"
@@ -126,7 +126,7 @@ void write_markdown(const std::string& path, const nlohmann::ordered_json& j) {
     std::snprintf(buf, sizeof buf, fmt, v.get<double>());
     return std::string(buf);
   };
-  std::ofstream md(path + ".tmp");
+  std::ostringstream md;
   md << "| fault | at s | rejoin s | resume s | speed at fault m/s | max speed while down m/s | contacts + "
         "interventions | output gap s | undecodable | pass |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& f : j["faults"]) {
@@ -138,8 +138,7 @@ void write_markdown(const std::string& path, const nlohmann::ordered_json& j) {
        << (f.contains("undecodable") ? std::to_string(f["undecodable"].get<std::size_t>()) : "—") << " | "
        << (f.value("passed", false) ? "yes" : "**no**") << " |\n";
   }
-  md.close();
-  std::filesystem::rename(path + ".tmp", path);
+  files::write_file_atomically(path, md.str());
 }
 
 int run_eval_faults(const EvalFaultsFlags& flags) {
@@ -193,11 +192,7 @@ int run_eval_faults(const EvalFaultsFlags& flags) {
   bool all_passed = j["faults"].size() == plan.size();
   for (const auto& f : j["faults"]) all_passed = all_passed && f.value("passed", false);
   j["faults_all_passed"] = all_passed;
-  {
-    const std::string path = flags.out + "/faults.json";
-    std::ofstream(path + ".tmp") << j.dump(2) << "\n";
-    std::filesystem::rename(path + ".tmp", path);
-  }
+  files::write_file_atomically(flags.out + "/faults.json", j.dump(2) + "\n");
   write_markdown(flags.out + "/faults.md", j);
   try {
     write_chart(flags.out + "/faults.png", j["faults"], flags.max_resume_s);

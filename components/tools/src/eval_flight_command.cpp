@@ -16,6 +16,7 @@
 #include "eval_command.hpp"
 #include "flight_report.hpp"
 #include "mav_evaluation/charts.hpp"
+#include "mav_files/atomic_file.hpp"
 #include "mav_runtime/paths.hpp"
 #include "mission_flight.hpp"
 #include "mission_spec.hpp"
@@ -125,8 +126,7 @@ void write_index(const std::string& out, const CampaignSpec& spec, const std::ve
     h << "</td></tr>\n";
   }
   h << "</table></body></html>\n";
-  std::ofstream(out + "/index.html.tmp") << h.str();
-  std::filesystem::rename(out + "/index.html.tmp", out + "/index.html");
+  files::write_file_atomically(out + "/index.html", h.str());
 }
 
 int run_eval_flight(const EvalFlightFlags& f) {
@@ -223,13 +223,13 @@ int run_eval_flight(const EvalFlightFlags& f) {
   nlohmann::ordered_json cj = nlohmann::json::array();
   for (std::size_t i = 0; i < cells.size(); ++i) cj.push_back(cell_json(cells[i], cell_dirs[i]));
   j["cells"] = cj;
-  std::ofstream(f.out + "/campaign.json.tmp") << j.dump(2) << "\n";
-  std::filesystem::rename(f.out + "/campaign.json.tmp", f.out + "/campaign.json");
+  // --resume reads campaign.json back: never half of it (temporary beside it, then a rename).
+  files::write_file_atomically(f.out + "/campaign.json", j.dump(2) + "\n");
   std::ostringstream table;
   table << "| density | mode | flights | autonomous m | interventions | m per intervention | ± m (1 s.e.) | contacts "
            "| speed m/s |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const CampaignCell& c : cells) table << cell_row(c) << "\n";
-  std::ofstream(f.out + "/campaign.md") << table.str();
+  files::write_file_atomically(f.out + "/campaign.md", table.str());
   if (!cells.empty()) {
     write_chart(f.out + "/fig9.png", spec, cells);
     write_index(f.out, spec, cells, cell_dirs);

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "config_path.hpp"
@@ -16,6 +16,7 @@
 #include "mav_controller/linear_model.hpp"
 #include "mav_controller/wind_estimator.hpp"
 #include "mav_evaluation/charts.hpp"
+#include "mav_files/atomic_file.hpp"
 
 namespace mav::tools {
 
@@ -80,7 +81,7 @@ void write_plots(const EvalWindFlags& flags, const std::vector<Row>& rows, const
     evaluation::write_png(flags.out + "/wind_error_" + controller::state_name(i) + ".png",
                           evaluation::draw_line_plot(plot, cv::Size(1200, 450)));
   }
-  std::ofstream csv(flags.out + "/wind_eval.csv");
+  std::ostringstream csv;
   csv << "t_s";
   for (const char* p : {"err_orig_", "err_corr_"}) {
     for (int i = 0; i < kStateDim; ++i) csv << ',' << p << controller::state_name(i);
@@ -92,6 +93,7 @@ void write_plots(const EvalWindFlags& flags, const std::vector<Row>& rows, const
     for (int i = 0; i < kStateDim; ++i) csv << ',' << r.error_corrected(i);
     csv << ',' << (r.applied ? 1 : 0) << '\n';
   }
+  files::write_file_atomically(flags.out + "/wind_eval.csv", csv.str());
 }
 
 int run_eval_wind(const EvalWindFlags& flags) {

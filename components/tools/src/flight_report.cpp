@@ -3,11 +3,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include "mav_evaluation/charts.hpp"
+#include "mav_files/atomic_file.hpp"
 
 namespace mav::tools {
 
@@ -179,13 +179,8 @@ std::string write_flight_report(const std::string& out_dir, const nlohmann::orde
   }
   h << "</body></html>\n";
 
-  const std::string path = out_dir + "/report.html", tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << h.str();
-    if (!out) throw std::runtime_error(path + ": cannot be written");
-  }
-  std::filesystem::rename(tmp, path);
+  const std::string path = out_dir + "/report.html";
+  files::write_file_atomically(path, h.str());  // a browser never opens half a report
   return path;
 }
 

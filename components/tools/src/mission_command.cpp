@@ -8,9 +8,9 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "config_path.hpp"
@@ -19,6 +19,7 @@
 #include "mav_controller_eval/receding_horizon.hpp"
 #include "mav_controller_eval/sim_loop.hpp"
 #include "mav_evaluation/charts.hpp"
+#include "mav_files/atomic_file.hpp"
 #include "mav_sim/wind.hpp"
 
 namespace mav::tools {
@@ -178,8 +179,7 @@ int run_course(const CourseFlags& flags) {
 }
 
 void write_receding_csv(const std::string& path, const controller::eval::RecedingHorizonResult& r) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("mav mission receding: cannot write '" + path + "'");
+  std::ostringstream f;
   f << "t_s,x_m,y_m,vx_mps,vy_mps,yaw_rad,speed_mps,ref_speed_mps,vx_ref_mps,vy_ref_mps,roll_w_rad,pitch_w_rad,"
        "yaw_rate_radps,ss_roll_w_rad,ss_pitch_w_rad,ss_yaw_rate_radps,bias_x_m,bias_y_m,bias_vx_mps,bias_vy_mps,"
        "var_vx,var_vy,applied,saturated,mode,cross_track_m,wind_x_mps,wind_y_mps\n";
@@ -195,6 +195,11 @@ void write_receding_csv(const std::string& path, const controller::eval::Recedin
     f << ',' << s.wind.error_variance(controller::kVx) << ',' << s.wind.error_variance(controller::kVy) << ','
       << (s.wind.applied ? 1 : 0) << ',' << (s.saturated ? 1 : 0) << ',' << controller::to_string(s.mode) << ','
       << s.cross_track_m << ',' << s.wind_true_world_mps.x() << ',' << s.wind_true_world_mps.y() << '\n';
+  }
+  try {
+    files::write_file_atomically(path, f.str());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("mav mission receding: cannot write ") + e.what());
   }
 }
 

@@ -7,6 +7,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "mav_files/atomic_file.hpp"
+
 namespace mav::world {
 
 cv::Mat render_top_down(const Forest& forest, double pixels_per_m, const std::vector<Eigen::Vector2d>& path_world_m,
@@ -70,13 +72,19 @@ cv::Mat render_top_down(const Forest& forest, double pixels_per_m, const std::ve
 }
 
 void write_png(const std::string& path, const cv::Mat& image) {
+  files::AtomicFileWriter file(path);  // a report page never shows half a picture
   bool ok = false;
   try {
-    ok = cv::imwrite(path, image);
+    ok = cv::imwrite(file.tmp_path().string(), image);
   } catch (const cv::Exception& e) {
     throw std::runtime_error("cannot write PNG " + path + ": " + e.what());
   }
   if (!ok) throw std::runtime_error("cannot write PNG " + path);
+  try {
+    file.commit();
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("cannot write PNG ") + e.what());
+  }
 }
 
 }  // namespace mav::world

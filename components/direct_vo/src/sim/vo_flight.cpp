@@ -14,6 +14,7 @@
 #include "mav_sensors/sim_imu.hpp"
 #include "mav_world/camera_renderer.hpp"
 #include "mav_world/forest.hpp"
+#include "mav_world/top_down.hpp"
 
 namespace mav::direct_vo::sim {
 
@@ -268,7 +269,13 @@ VoFlightReport run_vo_flight(const VoFlightOptions& o) {
             if (std::isfinite(ze) && std::isfinite(zt))
               vis.at<std::uint8_t>(y, x + 2 * est.cols) = cv::saturate_cast<std::uint8_t>(128 + 300 * (ze / zt - 1));
           }
-        const bool written = cv::imwrite(o.dump_path, vis);
+        bool written = true;
+        try {
+          world::write_png(o.dump_path, vis);  // temporary beside it, then a rename
+        } catch (const std::exception& e) {
+          written = false;
+          std::fprintf(stderr, "    depth dump: %s\n", e.what());
+        }
         std::fprintf(stderr, "    depth dump written: %d\n", written ? 1 : 0);
       }
       std::fprintf(stderr, "    depth bias left %.4f right %.4f top %.4f bottom %.4f\n", percentile(q[0], 0.5),
