@@ -15,7 +15,7 @@ mav_add_library(mav_controller_core
     src/trajectory_check.cpp
     src/controller.cpp
     src/step_benchmark.cpp
-  DEPS mav_config Eigen3::Eigen)
+  DEPS mav_config mav_files Eigen3::Eigen)
 
 mav_add_library(mav_controller_eval
   SOURCES

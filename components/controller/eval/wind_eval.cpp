@@ -1,9 +1,10 @@
 #include <cmath>
-#include <fstream>
 #include <iomanip>
+#include <sstream>
 #include <stdexcept>
 
 #include "mav_controller_eval/sim_loop.hpp"
+#include "mav_files/atomic_file.hpp"
 
 namespace mav::controller::eval {
 
@@ -53,8 +54,7 @@ WindEvalResult wind_evaluation(const LinearModel& learned, const CourseResult& f
 }
 
 void write_wind_eval_csv(const std::string& path, const WindEvalResult& r) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("controller::eval: cannot write '" + path + "'");
+  std::ostringstream f;
   f << "t_s";
   for (const char* p : {"err_orig_", "err_corr_", "bias_"})
     for (int i = 0; i < kStateDim; ++i) f << "," << p << state_name(i);
@@ -68,7 +68,11 @@ void write_wind_eval_csv(const std::string& path, const WindEvalResult& r) {
     for (int i = 0; i < 3; ++i) f << "," << row.wind_true_world_mps(i);
     f << "\n";
   }
-  if (!f) throw std::runtime_error("controller::eval: write failed for '" + path + "'");
+  try {
+    files::write_file_atomically(path, f.str());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("controller::eval: cannot write ") + e.what());
+  }
 }
 
 }  // namespace mav::controller::eval

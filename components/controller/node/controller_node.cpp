@@ -200,6 +200,7 @@ class ControllerComponent final : public runtime::Component {
       write_row(*pending_row_);
       pending_row_.reset();
     }
+    if (log_) log_->flush();  // SIGTERM/SIGINT: every row flown is on disk before the exit
   }
 
   runtime::Health health() const override {

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "mav_files/atomic_file.hpp"
+
 namespace mav::controller {
 
 namespace {
@@ -60,8 +62,12 @@ FlightLogWriter::FlightLogWriter(const std::string& path, int flush_every)
   *out_ << flight_log_header() << "\n" << std::setprecision(17);
 }
 
-FlightLogWriter::~FlightLogWriter() {
-  if (out_) out_->flush();
+FlightLogWriter::~FlightLogWriter() { flush(); }
+
+void FlightLogWriter::flush() {
+  if (!out_ || failed_) return;
+  out_->flush();
+  failed_ = !*out_;
 }
 
 bool FlightLogWriter::append(const FlightSample& sample) {
@@ -73,9 +79,13 @@ bool FlightLogWriter::append(const FlightSample& sample) {
 }
 
 void write_flight_log_csv(const std::string& path, const std::vector<FlightSample>& samples) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("controller: cannot write flight log '" + path + "'");
-  write_flight_log_csv(f, samples);
+  std::ostringstream text;
+  write_flight_log_csv(text, samples);
+  try {
+    files::write_file_atomically(path, text.str());  // sysid never reads half a log
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("controller: cannot write flight log ") + e.what());
+  }
 }
 
 std::vector<FlightSample> read_flight_log_csv(std::istream& in, const std::string& source_name) {

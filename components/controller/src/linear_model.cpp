@@ -2,10 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <sstream>
 #include <stdexcept>
+
+#include "mav_files/atomic_file.hpp"
 
 namespace mav::controller {
 
@@ -123,10 +124,11 @@ std::string LinearModel::to_yaml(const std::string& comment) const {
 }
 
 void LinearModel::save_yaml(const std::string& path, const std::string& comment) const {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("controller::LinearModel: cannot write '" + path + "'");
-  f << to_yaml(comment);
-  if (!f) throw std::runtime_error("controller::LinearModel: write failed for '" + path + "'");
+  try {
+    files::write_file_atomically(path, to_yaml(comment));  // a flight never loads half a model
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("controller::LinearModel: cannot write ") + e.what());
+  }
 }
 
 }  // namespace mav::controller

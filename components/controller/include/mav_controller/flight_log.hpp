@@ -26,7 +26,8 @@ struct FlightSample {
 /// The header line (without newline).
 const std::string& flight_log_header();
 
-/// Writes the header and one row per sample. Throws std::runtime_error on a write failure.
+/// Writes the header and one row per sample. Throws std::runtime_error on a write failure. The
+/// path form writes a finished file: a temporary beside it, then a rename (mav_files).
 void write_flight_log_csv(std::ostream& out, const std::vector<FlightSample>& samples);
 void write_flight_log_csv(const std::string& path, const std::vector<FlightSample>& samples);
 
@@ -41,6 +42,9 @@ class FlightLogWriter {
   FlightLogWriter& operator=(const FlightLogWriter&) = delete;
   /// False once a write has failed (the disk is full): the flight goes on, the log stops.
   bool append(const FlightSample& sample);
+  /// Writes out every row appended so far (the node's stop(), on SIGTERM/SIGINT); the destructor
+  /// does it too.
+  void flush();
   std::size_t rows() const { return rows_; }
   const std::string& path() const { return path_; }
 
