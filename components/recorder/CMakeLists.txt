@@ -15,3 +15,10 @@ mav_add_component(recorder SOURCES node/recorder_node.cpp DEPS mav_topic_recorde
 if(MAV_BUILD_TESTS)
   mav_add_test(recorder_test SOURCES tests/recorder_test.cpp DEPS mav_recorder_core LABELS unit TIMEOUT 30)
 endif()
+
+if(MAV_BUILD_TESTS)
+  # The component under SIGTERM/SIGINT (issue 9): stop() reached, the MCAP closed with its summary.
+  mav_add_test(recorder_signal_test SOURCES tests/recorder_signal_test.cpp DEPS mav_mcap mav_test_support
+               LABELS integration TIMEOUT 120)
+  add_dependencies(recorder_signal_test mav_recorder)
+endif()

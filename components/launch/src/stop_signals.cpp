@@ -40,11 +40,19 @@ ScopedStopSignals::ScopedStopSignals() {
   sa.sa_flags = SA_RESTART;
   ::sigaction(SIGINT, &sa, &old_int_);
   ::sigaction(SIGTERM, &sa, &old_term_);
+  // A stdout with no reader (`mav launch ... | tee`, tee ended by the same Ctrl-C) must not kill
+  // the supervisor in the middle of a stop, orphaning its children: the line is dropped instead
+  // (write_all gives up on EPIPE). Children get the default back before exec.
+  struct sigaction ignore {};
+  ignore.sa_handler = SIG_IGN;
+  sigemptyset(&ignore.sa_mask);
+  ::sigaction(SIGPIPE, &ignore, &old_pipe_);
 }
 
 ScopedStopSignals::~ScopedStopSignals() {
   ::sigaction(SIGINT, &old_int_, nullptr);
   ::sigaction(SIGTERM, &old_term_, nullptr);
+  ::sigaction(SIGPIPE, &old_pipe_, nullptr);
   const int write_fd = g_signal_write_fd;
   g_signal_write_fd = -1;
   ::close(write_fd);

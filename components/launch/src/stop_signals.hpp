@@ -5,8 +5,9 @@
 
 namespace mav::launch::detail {
 
-/// Installs the handlers for its lifetime and restores the previous ones after. Only one may
-/// exist at a time (a process has one set of handlers); a second one throws std::logic_error.
+/// Installs the handlers (and ignores SIGPIPE) for its lifetime and restores the previous ones
+/// after. Only one may exist at a time (a process has one set of handlers); a second one throws
+/// std::logic_error.
 class ScopedStopSignals {
  public:
   ScopedStopSignals();
@@ -23,6 +24,7 @@ class ScopedStopSignals {
   int read_fd_ = -1;
   struct sigaction old_int_ {};
   struct sigaction old_term_ {};
+  struct sigaction old_pipe_ {};
 };
 
 }  // namespace mav::launch::detail

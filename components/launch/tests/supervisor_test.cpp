@@ -302,4 +302,38 @@ TEST(Supervisor, ChildrenDieWithAKilledLauncher) {
   EXPECT_TRUE(WIFEXITED(status) || (WIFSIGNALED(status) && WTERMSIG(status) == SIGPIPE)) << status;
 }
 
+TEST(Supervisor, AStdoutWithoutReaderDoesNotEndTheLauncherMidStop) {
+  // `mav launch ... | tee`: Ctrl-C ends tee too, and the launcher's "stopping" line then meets a
+  // pipe with no reader. With SIGPIPE at its default the launcher died there, its children
+  // orphaned; handled, it drops the line and stops everything as usual.
+  int out[2];
+  ASSERT_EQ(::pipe(out), 0);
+  const pid_t launcher = ::fork();
+  ASSERT_GE(launcher, 0);
+  if (launcher == 0) {  // the launcher: no gtest here, only _exit
+    ::close(out[0]);
+    ::dup2(out[1], STDOUT_FILENO);
+    ::close(out[1]);
+    SupervisorOptions o = quiet();
+    o.handle_signals = true;
+    mav::launch::Supervisor s({child_spec("quiet", {})}, o);  // the default sink: lines to fd 1
+    ::_exit(s.run());
+  }
+  ::close(out[1]);
+  std::string got;
+  char buf[256];
+  while (got.find("[quiet] ready") == std::string::npos) {
+    const ssize_t n = ::read(out[0], buf, sizeof buf);
+    if (n <= 0) break;
+    got.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(out[0]);  // the reader is gone
+  ASSERT_NE(got.find("[quiet] ready"), std::string::npos) << got;
+  ASSERT_EQ(::kill(launcher, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(launcher, &status, 0), launcher);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+      << (WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status)) : "status " + std::to_string(status));
+}
+
 }  // namespace

@@ -130,6 +130,13 @@ int run_component(int argc, char** argv, const ComponentSpec& spec) {
   sigaddset(&stop_signals, SIGINT);
   sigaddset(&stop_signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  // SIGPIPE ignored: the launcher's end of our stdout/stderr may be gone (killed launcher, whose
+  // PR_SET_PDEATHSIG SIGTERM is how we learn of it). The "stopping on SIGTERM" line must then fail
+  // with EPIPE, not kill the process before stop() closes its files (a recording's summary).
+  struct sigaction ignore_pipe {};
+  ignore_pipe.sa_handler = SIG_IGN;
+  sigemptyset(&ignore_pipe.sa_mask);
+  ::sigaction(SIGPIPE, &ignore_pipe, nullptr);
 
   Logger log(parse_log_level(flags.log_level));
   Counters counters;

@@ -23,7 +23,8 @@ struct SupervisorOptions {
   double stop_step_s = 1.0;
   /// Stop by itself after this long (tests, demos); none means until a stop request.
   std::optional<double> duration_s;
-  /// Turn SIGINT/SIGTERM into a stop while run() executes (a second one: SIGKILL at once).
+  /// Turn SIGINT/SIGTERM into a stop while run() executes (a second one: SIGKILL at once), and
+  /// ignore SIGPIPE meanwhile (a stdout without reader drops lines, it does not end the stop).
   /// Off for supervisors embedded in tests or in other programs that own their signals.
   bool handle_signals = true;
 };
