@@ -3,10 +3,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
 
+#include "mav_files/atomic_file.hpp"
 #include "mav_planner/library_io.hpp"
 
 namespace mav::tools {
@@ -22,13 +24,9 @@ YAML::Node load(const std::string& path) {
 }
 
 std::string save(const YAML::Node& node, const std::string& path, const std::string& comment) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << "# " << comment << "\n" << node << "\n";
-    if (!out) throw std::runtime_error(path + ": cannot be written");
-  }
-  std::filesystem::rename(tmp, path);  // never a half-written file
+  std::ostringstream text;
+  text << "# " << comment << "\n" << node << "\n";
+  files::write_file_atomically(path, text.str());  // never a half-written file
   return path;
 }
 
@@ -36,11 +34,15 @@ std::string save(const YAML::Node& node, const std::string& path, const std::str
 std::string snapshot(const std::string& src, const std::string& from, const std::string& out_dir, const std::string& name) {
   std::filesystem::path in(from);
   if (in.is_relative()) in = std::filesystem::path(src) / in;
-  const std::string to = out_dir + "/" + name, tmp = to + ".tmp";
+  const std::string to = out_dir + "/" + name;
+  const std::string tmp = files::tmp_path_for(to);
   std::error_code ec;
   std::filesystem::copy_file(in, tmp, std::filesystem::copy_options::overwrite_existing, ec);
-  if (ec) throw std::runtime_error(in.string() + ": cannot be copied to " + tmp + ": " + ec.message());
-  std::filesystem::rename(tmp, to);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw std::runtime_error(in.string() + ": cannot be copied to " + to);
+  }
+  files::commit(tmp, to);
   return to;
 }
 

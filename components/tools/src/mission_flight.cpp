@@ -24,6 +24,7 @@
 #include "flight_report.hpp"
 #include "flight_watch.hpp"
 #include "mav_evaluation/charts.hpp"
+#include "mav_files/atomic_file.hpp"
 #include "mav_launch/deploy_file.hpp"
 #include "mav_launch/launch_plan.hpp"
 #include "mav_launch/supervisor.hpp"
@@ -150,7 +151,7 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   auto log_mutex = std::make_shared<std::mutex>();
   launch::Supervisor supervisor(std::move(processes), so, [log, log_mutex](std::string_view line) {
     std::lock_guard<std::mutex> lock(*log_mutex);
-    *log << line << '\n';
+    *log << line << '\n' << std::flush;  // complete up to the last line, however the harness ends
   });
 
   DdsFlags dds;
@@ -360,25 +361,19 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   }
   j["frames"] = frames;
   {
-    const std::string path = out + "/summary.json", tmp = path + ".tmp";
-    std::ofstream(tmp) << j.dump(2) << "\n";
-    std::filesystem::rename(tmp, path);
+    files::write_file_atomically(out + "/summary.json", j.dump(2) + "\n");
   }
   {
     // The flown path for plots and for comparing flights (two lockstep flights of one seed
     // give the same file, up to where the shorter one stopped).
-    const std::string path = out + "/path.csv", tmp = path + ".tmp";
-    {
-      std::ofstream csv(tmp);
-      csv << "t_s,x_m,y_m,z_m,yaw_rad,pilot_in_control\n";
-      char line[160];
-      for (const auto& q : r.truth_10hz) {
-        std::snprintf(line, sizeof line, "%.1f,%.6f,%.6f,%.6f,%.6f,%d\n", q.t_s, q.x_m, q.y_m, q.z_m, q.yaw_rad,
-                      q.pilot ? 1 : 0);
-        csv << line;
-      }
+    std::string csv = "t_s,x_m,y_m,z_m,yaw_rad,pilot_in_control\n";
+    char line[160];
+    for (const auto& q : r.truth_10hz) {
+      std::snprintf(line, sizeof line, "%.1f,%.6f,%.6f,%.6f,%.6f,%d\n", q.t_s, q.x_m, q.y_m, q.z_m, q.yaw_rad,
+                    q.pilot ? 1 : 0);
+      csv += line;
     }
-    std::filesystem::rename(tmp, path);
+    files::write_file_atomically(out + "/path.csv", csv);
   }
   try {
     write_top_down(files.world, r, out + "/topdown.png");

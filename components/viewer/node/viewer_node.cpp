@@ -7,14 +7,13 @@
 #include <CLI/CLI.hpp>
 
 #include <condition_variable>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <thread>
 
 #include "live_view.hpp"
+#include "mav_files/atomic_file.hpp"
 #include "mav_planner/library_io.hpp"
 #include "mav_runtime/component.hpp"
 #include "mav_runtime/paths.hpp"
@@ -248,17 +247,13 @@ class ViewerComponent final : public runtime::Component {
   std::unique_ptr<LiveView> view_;
   std::unique_ptr<net::WebSocketServer> ws_;
   std::unique_ptr<net::HttpServer> http_;
-  /// Two lines, `page <url>` and `foxglove <url>` (a server that is off: no line), written to a
-  /// temporary name and renamed: a reader polling for the file never sees half of it.
+  /// Two lines, `page <url>` and `foxglove <url>` (a server that is off: no line), written whole
+  /// (temporary name, then rename): a reader polling for the file never sees half of it.
   void write_url_file() {
-    const std::string tmp = url_file_ + ".tmp";
-    {
-      std::ofstream out(tmp, std::ios::trunc);
-      if (!page_url_.empty()) out << "page " << page_url_ << "\n";
-      if (!ws_url_.empty()) out << "foxglove " << ws_url_ << "\n";
-      if (!out.flush()) throw std::runtime_error("viewer: cannot write " + tmp);
-    }
-    if (std::rename(tmp.c_str(), url_file_.c_str()) != 0) throw std::runtime_error("viewer: cannot rename " + tmp + " to " + url_file_);
+    std::string text;
+    if (!page_url_.empty()) text += "page " + page_url_ + "\n";
+    if (!ws_url_.empty()) text += "foxglove " + ws_url_ + "\n";
+    files::write_file_atomically(url_file_, text);
   }
 
   std::string ws_url_, page_url_;
