@@ -50,5 +50,7 @@ TEST(GarbageFlight, EveryNodeRefusesBadSamplesOnEveryTopicAndTheFlightGoesOn) {
   EXPECT_GT(counter("direct_vo", "rt/mav1/camera/front/image_raw/compressed.rejected"), 0);
   EXPECT_GT(counter("mapper", "rt/mav1/vo/depth.rejected"), 0);
   EXPECT_GT(counter("planner", "rt/mav1/map/obstacles.rejected"), 0);
+  // Heartbeats of made-up names with the right vehicle: the monitor lists a bounded number.
+  EXPECT_GT(counter("monitor", "rt/mav1/status.rejected") + counter("monitor", "heartbeats.refused_table_full"), 0);
   std::filesystem::remove_all(out);
 }

@@ -1,6 +1,7 @@
 // mav_monitor: the base station's view of system health. Subscribes to every component's
 // heartbeat (and, optionally, to the front camera and IMU, validated as any consumer does), logs
 // a table, and reports itself DEGRADED while an expected component is missing or silent.
+#include <atomic>
 #include <condition_variable>
 #include <cstdio>
 #include <mutex>
@@ -8,6 +9,7 @@
 
 #include "mav_monitor/health_table.hpp"
 #include "mav_runtime/component.hpp"
+#include "mav_runtime/log.hpp"
 #include "mav_runtime/pubsub.hpp"
 #include "mav_runtime/rate_meter.hpp"
 #include "mav_runtime/validators.hpp"
@@ -36,7 +38,10 @@ std::int64_t steady_ns() {
 class MonitorComponent final : public runtime::Component {
  public:
   explicit MonitorComponent(runtime::ComponentContext& ctx)
-      : ctx_(ctx), options_(MonitorOptions::from_config(ctx.config)), table_(options_) {}
+      : ctx_(ctx),
+        options_(MonitorOptions::from_config(ctx.config)),
+        table_(options_),
+        refused_(ctx.counters.get("heartbeats.refused_table_full")) {}
 
   void start() override {
     heartbeats_ = runtime::make_subscriber<msg::HeartbeatPubSubType>(
@@ -95,7 +100,15 @@ class MonitorComponent final : public runtime::Component {
     s.uptime_ms = hb.uptime_ms();
     for (const auto& c : hb.counters()) s.counters.emplace_back(c.name(), c.value());
     std::lock_guard<std::mutex> lock(mutex_);
-    table_.on_heartbeat(s, steady_ns());
+    if (!table_.on_heartbeat(s, steady_ns())) {
+      ++refused_;
+      std::uint64_t suppressed = 0;
+      if (refused_log_.allow(&suppressed)) {
+        ctx_.log.warn() << "heartbeat of '" << s.component << "' not listed: " << options_.max_unexpected_components
+                        << " components beyond the expected ones are listed already"
+                        << (suppressed ? " (" + std::to_string(suppressed) + " more)" : std::string());
+      }
+    }
   }
 
   void arrived(runtime::RateMeter& meter) {
@@ -129,6 +142,8 @@ class MonitorComponent final : public runtime::Component {
   MonitorOptions options_;
   mutable std::mutex mutex_;
   HealthTable table_;
+  std::atomic<std::uint64_t>& refused_;
+  runtime::RateLimiter refused_log_;
   runtime::RateMeter image_rate_{200};
   runtime::RateMeter imu_rate_{2000};
   runtime::StampOrder image_order_;

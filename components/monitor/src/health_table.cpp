@@ -8,11 +8,15 @@ namespace mav::monitor {
 MonitorOptions MonitorOptions::from_config(const config::Node& node) {
   MonitorOptions o;
   if (node.is_null()) return o;
-  node.reject_unknown_keys({"report_period_s", "stale_after_s", "expect_components", "watch_sensors"});
+  node.reject_unknown_keys({"report_period_s", "stale_after_s", "expect_components", "watch_sensors",
+                            "max_unexpected_components", "forget_after_s"});
   o.report_period_s = node.get_double("report_period_s", o.report_period_s, {0.1, 600.0});
   o.stale_after_s = node.get_double("stale_after_s", o.stale_after_s, {0.2, 600.0});
   o.expect_components = node.get_string_list("expect_components", o.expect_components);
   o.watch_sensors = node.get_bool("watch_sensors", o.watch_sensors);
+  o.max_unexpected_components =
+      static_cast<int>(node.get_int("max_unexpected_components", o.max_unexpected_components, {0, 10000}));
+  o.forget_after_s = node.get_double("forget_after_s", o.forget_after_s, {0.2, 86400.0});
   o.validate(node);
   return o;
 }
@@ -20,6 +24,9 @@ MonitorOptions MonitorOptions::from_config(const config::Node& node) {
 void MonitorOptions::validate(const config::Node& node) const {
   for (const auto& name : expect_components) {
     if (name.empty()) node.fail("expect_components", "non-empty component instance names");
+  }
+  if (forget_after_s < stale_after_s) {
+    node.fail("forget_after_s", "at least stale_after_s (" + std::to_string(stale_after_s) + " s)");
   }
 }
 
@@ -35,10 +42,32 @@ const char* to_string(ComponentHealth health) {
   return "?";
 }
 
-void HealthTable::on_heartbeat(const HeartbeatSample& sample, std::int64_t received_ns) {
+bool HealthTable::expected(const std::string& name) const {
+  return std::find(options_.expect_components.begin(), options_.expect_components.end(), name) !=
+         options_.expect_components.end();
+}
+
+bool HealthTable::on_heartbeat(const HeartbeatSample& sample, std::int64_t received_ns) {
+  auto it = entries_.find(sample.component);
+  if (it == entries_.end() && !expected(sample.component)) {
+    const auto forget_ns = static_cast<std::int64_t>(options_.forget_after_s * 1e9);
+    int unexpected = 0;
+    for (auto e = entries_.begin(); e != entries_.end();) {
+      if (expected(e->first)) {
+        ++e;
+      } else if (received_ns - e->second.received_ns > forget_ns) {
+        e = entries_.erase(e);
+      } else {
+        ++unexpected;
+        ++e;
+      }
+    }
+    if (unexpected >= options_.max_unexpected_components) return false;
+  }
   Entry& e = entries_[sample.component];
   e.last = sample;
   e.received_ns = received_ns;
+  return true;
 }
 
 std::vector<ComponentRow> HealthTable::rows(std::int64_t now_ns) const {

@@ -53,6 +53,29 @@ TEST(HealthTable, StoppingIsNotStaleAndDegradedIsUnhealthy) {
   EXPECT_NE(format_table(rows).find("STALE"), std::string::npos);
 }
 
+// Heartbeats of made-up names (a faulty peer's) cannot grow the table without end: at most
+// max_unexpected_components beyond the expected ones, and those silent for forget_after_s go.
+TEST(HealthTable, UnexpectedComponentsAreBoundedAndForgotten) {
+  MonitorOptions o;
+  o.expect_components = {"sensors"};
+  o.max_unexpected_components = 2;
+  o.forget_after_s = 10.0;
+  HealthTable table(o);
+  EXPECT_TRUE(table.on_heartbeat(beat("viewer"), 0));
+  EXPECT_TRUE(table.on_heartbeat(beat("recorder"), 0));
+  EXPECT_FALSE(table.on_heartbeat(beat("xyzzy"), kSecond));  // full
+  EXPECT_TRUE(table.on_heartbeat(beat("viewer"), kSecond));   // known: always updated
+  EXPECT_TRUE(table.on_heartbeat(beat("sensors"), kSecond));  // expected: always taken
+  EXPECT_EQ(table.rows(kSecond).size(), 3u);
+  // recorder silent for 11 s: forgotten, room for one new name; viewer (heard at 1 s) stays.
+  EXPECT_TRUE(table.on_heartbeat(beat("xyzzy"), 11 * kSecond));
+  const auto rows = table.rows(11 * kSecond);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0].name, "sensors");
+  EXPECT_EQ(rows[1].name, "viewer");
+  EXPECT_EQ(rows[2].name, "xyzzy");
+}
+
 TEST(MonitorOptions, ValidatesRanges) {
   const auto node = mav::config::Node::from_string("report_period_s: 0\n", "monitor.yaml");
   EXPECT_THROW(MonitorOptions::from_config(node), mav::config::ConfigError);

@@ -16,6 +16,12 @@ struct MonitorOptions {
   double stale_after_s = 3.0;                 // a heartbeat older than this means the component is gone
   std::vector<std::string> expect_components; // instance names that must be present
   bool watch_sensors = true;                  // subscribe to the front camera and IMU, report rates
+  /// Components not in expect_components (a viewer, a recorder, a tool) are listed too, at most
+  /// this many at a time: a faulty peer sending heartbeats of made-up names (mav fly --garbage
+  /// does) would otherwise grow the table without end.
+  int max_unexpected_components = 32;
+  /// An unexpected component silent this long is forgotten (an expected one stays, STALE).
+  double forget_after_s = 30.0;
 
   static MonitorOptions from_config(const config::Node& node);
   void validate(const config::Node& node) const;
@@ -49,7 +55,9 @@ class HealthTable {
  public:
   explicit HealthTable(MonitorOptions options) : options_(std::move(options)) {}
 
-  void on_heartbeat(const HeartbeatSample& sample, std::int64_t received_ns);
+  /// False (and nothing kept) for a new unexpected name while max_unexpected_components are
+  /// listed; forgets unexpected components silent for forget_after_s first.
+  bool on_heartbeat(const HeartbeatSample& sample, std::int64_t received_ns);
   /// Every known or expected component, by name; silent ones marked stale, absent ones missing.
   std::vector<ComponentRow> rows(std::int64_t now_ns) const;
   /// True when every expected component is running (not stale, missing or degraded).
@@ -60,6 +68,8 @@ class HealthTable {
     HeartbeatSample last;
     std::int64_t received_ns = 0;
   };
+  bool expected(const std::string& name) const;
+
   MonitorOptions options_;
   std::map<std::string, Entry> entries_;
 };
