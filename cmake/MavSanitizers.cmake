@@ -25,8 +25,12 @@ if(MAV_SANITIZE STREQUAL "address")
   # code sees as a crash, not as a clean exit. detect_leaks: leaks are bugs too (LSan runs at
   # exit, so a component stopped by SIGTERM is checked when its signal handler returns from main).
   # detect_stack_use_after_return stays off: it doubles the stack cost of every frame.
+  # new_delete_type_mismatch=0: Debian's Fast DDS 2.9 (not built with ASan) deletes its RTPS
+  # writers through a base pointer with a different sized delete (RTPSWriter::~RTPSWriter, seen
+  # on every DataWriter deletion): a report inside the library on every participant teardown,
+  # not in this project's code. Everything else ASan checks stays on.
   set(MAV_SANITIZER_TEST_ENV
-      "ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1"
+      "ASAN_OPTIONS=halt_on_error=1:abort_on_error=1:detect_leaks=1:strict_string_checks=1:check_initialization_order=1:new_delete_type_mismatch=0"
       "UBSAN_OPTIONS=halt_on_error=1:abort_on_error=1:print_stacktrace=1:suppressions=${_mav_supp_dir}/ubsan.supp"
       "LSAN_OPTIONS=print_suppressions=0:suppressions=${_mav_supp_dir}/lsan.supp"
       # cv::VideoCapture::open(file) tries every backend, gphoto2's too, whose USB camera probe

@@ -106,7 +106,10 @@ class Bag : public ::testing::Test {
   /// Records what `publish` sends into `file` (mav record in a child process).
   void record(const std::string& file, const std::function<void()>& publish_while_recording,
               const std::function<bool()>& recorder_subscribed) {
-    ChildProcess rec(mav_cmd("record --out " + file + " --wait 0.5 --topics '/mav1/*'"), file + ".log");
+    // --wait 0: no pattern check after a fixed discovery time (0.5 s found nothing on a loaded
+    // machine and under ASan); the recorder takes topics as they appear, and the test waits
+    // until it has matched them. The check itself is APatternMatchingNothing... below.
+    ChildProcess rec(mav_cmd("record --out " + file + " --wait 0 --topics '/mav1/*'"), file + ".log");
     ASSERT_TRUE(mav::test::wait_until(recorder_subscribed, std::chrono::seconds(20))) << mav::test::slurp(file + ".log");
     publish_while_recording();
     std::this_thread::sleep_for(std::chrono::milliseconds(500));

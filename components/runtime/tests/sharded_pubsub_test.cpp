@@ -108,7 +108,14 @@ class ShardedPair {
           return std::nullopt;
         });
   }
-  ~ShardedPair() { sub.reset(); }
+  // The endpoints go before their participants (ASan: the writer was deleted through a
+  // participant freed already, members being destroyed in reverse order).
+  ~ShardedPair() {
+    sub.reset();
+    pub = {};
+    base_.reset();
+    vehicle_.reset();
+  }
 
   bool matched() const { return pub.wait_for_subscribers(1, kMatchTimeout) && sub.wait_for_publishers(1, kMatchTimeout); }
 
