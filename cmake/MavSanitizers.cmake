@@ -37,14 +37,16 @@ if(MAV_SANITIZE STREQUAL "address")
       # (gp_camera_autodetect -> libgphoto2_port's usb1 iolib -> libusb_get_device_list) leaks
       # ~22 kB; the iolib is dlclose'd before exit, so LSan cannot name its frames and lsan.supp
       # cannot match them. gphoto2 (still cameras over USB) is no backend we use: turn it off.
-      "OPENCV_VIDEOIO_PRIORITY_GPHOTO2=0")
+      "OPENCV_VIDEOIO_PRIORITY_GPHOTO2=0"
+      "MAV_SANITIZED=address")
   set(MAV_SANITIZER_TIMEOUT_FACTOR 3)
 elseif(MAV_SANITIZE STREQUAL "thread")
   set(_mav_san_flags -fsanitize=thread)
   # halt_on_error: the first race fails the test (TSan's default is to report and go on, exit 66
   # at the end); second_deadlock_stack: both stacks of a lock-order inversion.
   set(MAV_SANITIZER_TEST_ENV
-      "TSAN_OPTIONS=halt_on_error=1:abort_on_error=1:second_deadlock_stack=1:history_size=4:print_suppressions=0:suppressions=${_mav_supp_dir}/tsan.supp")
+      "TSAN_OPTIONS=halt_on_error=1:abort_on_error=1:second_deadlock_stack=1:history_size=4:print_suppressions=0:suppressions=${_mav_supp_dir}/tsan.supp"
+      "MAV_SANITIZED=thread")
   set(MAV_SANITIZER_TIMEOUT_FACTOR 5)
 else()
   message(FATAL_ERROR "MAV_SANITIZE='${MAV_SANITIZE}' is not a sanitizer this project builds with; "
