@@ -50,6 +50,17 @@ TEST(GarbageFlight, EveryNodeRefusesBadSamplesOnEveryTopicAndTheFlightGoesOn) {
   EXPECT_GT(counter("direct_vo", "rt/mav1/camera/front/image_raw/compressed.rejected"), 0);
   EXPECT_GT(counter("mapper", "rt/mav1/vo/depth.rejected"), 0);
   EXPECT_GT(counter("planner", "rt/mav1/map/obstacles.rejected"), 0);
+  // And each kept doing its work at its rate, not merely running: a garbage clock decades ahead,
+  // once taken, stopped the controller's steps and made every state stale to the planner while
+  // the flight still "reached its distance" (the controller ran 60 steps in 45 s, the planner
+  // made 25 plans). The controller steps at 20 Hz; the planner and the mapper work per depth
+  // map (~9 Hz in a clean flight).
+  const double sim_s = j["sim_time_s"].get<double>();
+  EXPECT_GT(counter("controller", "control_steps"), static_cast<long>(0.8 * 20.0 * sim_s)) << r.out;
+  EXPECT_GT(counter("planner", "plans"), static_cast<long>(3.0 * sim_s)) << r.out;
+  EXPECT_GT(counter("mapper", "depth.integrated"), static_cast<long>(3.0 * sim_s)) << r.out;
+  EXPECT_EQ(counter("mapper", "depth.wrong_size"), 0) << "a corrupt camera_info changed the mapper's camera\n" << r.out;
+  EXPECT_GT(counter("controller", "rt/clock.rejected"), 0);
   // Heartbeats of made-up names with the right vehicle: the monitor lists a bounded number.
   EXPECT_GT(counter("monitor", "rt/mav1/status.rejected") + counter("monitor", "heartbeats.refused_table_full"), 0);
   std::filesystem::remove_all(out);

@@ -176,7 +176,9 @@ class ControllerComponent final : public runtime::Component {
         },
         [this](const msg::Trajectory& m) -> std::optional<std::string> {
           if (m.vehicle_id() != ctx_.vehicle_id) return "trajectory of vehicle '" + m.vehicle_id() + "'";
-          return std::nullopt;
+          // The check refuses a stamp not after the last accepted one; one from the future,
+          // accepted, would make every true trajectory after it "stale".
+          return runtime::check_not_ahead(m.header().t_ns(), ctx_.clock.now_ns(), 5'000'000'000LL);
         });
     // Lockstep: the control step runs at the simulator's ticks (on_lockstep_tick), after the
     // tick's states and trajectories arrived; otherwise on its own thread on the component clock.

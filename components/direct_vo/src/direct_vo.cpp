@@ -76,6 +76,7 @@ struct DirectVo::Impl {
   // Bootstrap: the keyframe's camera position and rotation prior accumulated since it.
   Eigen::Vector3d kf_cam_pos_w = Eigen::Vector3d::Zero();
   bool kf_has_metric = false;
+  std::int64_t kf_t_ns = 0;  ///< stamp of the keyframe's image
   // Scale: internal camera path and metric body position at the start of the interval.
   Eigen::Isometry3d T_world_cam_internal = Eigen::Isometry3d::Identity();
   Eigen::Vector3d scale_anchor_vo = Eigen::Vector3d::Zero(), scale_anchor_m = Eigen::Vector3d::Zero();
@@ -91,8 +92,11 @@ struct DirectVo::Impl {
   }
 
   /// Camera position in the world from the metric body position and the camera attitude.
-  std::optional<Eigen::Vector3d> camera_position(std::int64_t t, const Eigen::Matrix3d& R_world_cam) const {
-    const auto p = positions.at(t, extrapolation_ns());
+  /// max_extrapolation_ns: how far outside the held positions t may be (the last/first one is
+  /// used there); default max_position_extrapolation_s.
+  std::optional<Eigen::Vector3d> camera_position(std::int64_t t, const Eigen::Matrix3d& R_world_cam,
+                                                 std::optional<std::int64_t> max_extrapolation_ns = {}) const {
+    const auto p = positions.at(t, max_extrapolation_ns.value_or(extrapolation_ns()));
     if (!p) return std::nullopt;
     const Eigen::Matrix3d R_world_body = R_world_cam * R_body_cam.transpose();
     return Eigen::Vector3d(*p + R_world_body * opt.T_body_cam.translation());
@@ -106,6 +110,7 @@ struct DirectVo::Impl {
       ++counters.attitude_anchors;
     }
     depth.start_keyframe(image, t);
+    kf_t_ns = t;
     std::swap(kf_pyramid, pyramid);
     bootstrapping = true;
     bootstrap_frames = 0;
@@ -180,8 +185,23 @@ struct DirectVo::Impl {
     const Eigen::Matrix3d R_world_cur = T_world_kf.linear() * T_kf_cur.linear();
     const auto p = camera_position(t, R_world_cur);
     if (p && !kf_has_metric) {
-      kf_cam_pos_w = *p - T_world_kf.linear() * T_kf_cur.translation();
-      kf_has_metric = true;
+      // The keyframe was taken before any metric position came (the vehicle's state reaches
+      // the base station over the radio link). Its own position may have come since; if not,
+      // its baseline is unknown (taking this frame's position for it made a moving vehicle's
+      // baseline short by the distance flown since, and every depth a few times too near:
+      // phantom obstacles in a closed-loop flight), so the bootstrap starts again here.
+      // Only a position at or around the keyframe's stamp (none extrapolated: 0.1 s at cruise
+      // speed is several times the bootstrap's baseline).
+      if (const auto p_kf = camera_position(kf_t_ns, T_world_kf.linear(), 0)) {
+        kf_cam_pos_w = *p_kf;
+        kf_has_metric = true;
+        T_world_kf.translation() = *p_kf;
+      } else {
+        ++counters.bootstrap_restarts;
+        start_bootstrap(t, undistorted);
+        res.is_new_keyframe = true;
+        return res;
+      }
     }
     if (p) T_kf_cur.translation() = T_world_kf.linear().transpose() * (*p - kf_cam_pos_w);
     const Eigen::Isometry3d T_cur_kf_new = T_kf_cur.inverse();

@@ -81,6 +81,27 @@ TEST(DirectVoPipeline, OutputRulesRemoveGrossOutliersAtSmallCoverageCost) {
   EXPECT_GT(ruled.mean_coverage, 0.6 * all.mean_coverage);
 }
 
+// Regression (link_outage_flight_test, stuck at the start): the vehicle's state reaches the base
+// station over the radio link after the VO took its first keyframe. The bootstrap took the
+// keyframe's metric position from the first state that came (0.3 s and 0.45 m later), so the
+// baseline it triangulated with was 0.45 m short and every depth came out a few times too near:
+// ground at 2 m read 0.7 m, phantom obstacles just ahead stopped the vehicle, and hovering gave
+// the VO nothing to correct them with. A keyframe without a metric position of its own is now
+// replaced by one taken when positions come.
+TEST(DirectVoPipeline, KeyframeWithoutMetricPositionIsNotTriangulatedAgainstALaterOne) {
+  sim::VoFlightOptions o;
+  o.path = sensors::PathSpec::parse("straight:speed=1.5,duration=3");
+  o.camera = small_camera();
+  o.vo.imu_rotation_prior_sigma_rad = 1e-4;
+  o.metric_position_from_s = 0.3;
+  o.eval_after_s = 0.0;  // the first depth maps are the ones that were wrong
+  const sim::VoFlightReport r = sim::run_vo_flight(o);
+  EXPECT_EQ(r.lost, 0u);
+  EXPECT_GT(r.tracked, 25u);
+  EXPECT_LT(std::abs(r.depth_scale_error), 0.1);
+  EXPECT_LT(r.median_rel_error_10m, 0.15);
+}
+
 TEST(DirectVoPipeline, StationaryCameraInventsNoDepthAndDoesNotDrift) {
   sim::VoFlightOptions o;
   o.path = sensors::PathSpec::parse("straight:speed=0,duration=2");

@@ -138,7 +138,13 @@ class MapperComponent final : public runtime::Component {
       depth_ = runtime::make_subscriber<msg::DepthMapPubSubType>(
           p, ctx_.topic(runtime::Stream::kDepthMap), "bulk",
           [this](const msg::DepthMap& m, const runtime::ReceiveInfo&) { on_depth_map(m); },
-          [this](const msg::DepthMap& m) { return check_depth_map(m); });
+          [this](const msg::DepthMap& m) -> std::optional<std::string> {
+            if (auto bad = check_depth_map(m)) return bad;
+            // Integration refuses a stamp not after the last integrated one; one from the future,
+            // taken, would make every true depth map after it "out of order".
+            if (auto bad = runtime::check_not_ahead(m.header().t_ns(), ctx_.clock.now_ns(), 5'000'000'000LL)) return bad;
+            return runtime::check_not_ahead(m.keyframe_t_ns(), ctx_.clock.now_ns(), 5'000'000'000LL);
+          });
     } else {
       truth_ = runtime::make_subscriber<msg::GroundTruthPubSubType>(
           p, ctx_.topic(runtime::Stream::kGroundTruth), "truth",

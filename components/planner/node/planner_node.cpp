@@ -5,6 +5,7 @@
 // the world frame (reliable, last value kept). With no safe trajectory the planner publishes a
 // stop at the vehicle's position, so the controller brakes there at once, and reports DEGRADED.
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -111,7 +112,12 @@ class PlannerComponent final : public runtime::Component {
     maps_ = runtime::make_subscriber<msg::ObstacleMapPubSubType>(
         p, ctx_.topic(runtime::Stream::kObstacleMap), "bulk",
         [this](const msg::ObstacleMap& m, const runtime::ReceiveInfo&) { on_map(m); },
-        [this](const msg::ObstacleMap& m) { return check_map(m); });
+        [this](const msg::ObstacleMap& m) -> std::optional<std::string> {
+          if (auto bad = check_map(m)) return bad;
+          // A map decades ahead, taken, made every true map after it "out of order" (214 of a
+          // garbage flight's): no more than 10 s ahead of the last.
+          return map_order_.check(m.header().t_ns());
+        });
     if (options_.replan_period_s > 0.0 && !ctx_.lockstep)
       replan_thread_ = std::jthread([this](std::stop_token stop) { replan_loop(stop); });
   }
@@ -270,6 +276,7 @@ class PlannerComponent final : public runtime::Component {
         return;
       }
       safe = r.safe;
+      if (!r.safe) log_unsafe(r, req, occupied);
       previous_index_ = r.safe ? r.library_index : -1;
       t.library_index(r.library_index);
       if (r.safe) {
@@ -312,6 +319,39 @@ class PlannerComponent final : public runtime::Component {
     publish_path(t);
   }
 
+  /// Why every trajectory was refused: per hypothesis, how many collide and the closest clearance
+  /// (rate-limited; the first of a run of refusals is what explains a stop).
+  void log_unsafe(const PlanResult& r, const PlanRequest& req, const std::vector<std::vector<Eigen::Vector3f>>& occupied) {
+    std::uint64_t suppressed = 0;
+    if (!unsafe_log_.allow(&suppressed)) return;
+    auto line = ctx_.log.warn();
+    line << "no safe trajectory at (" << req.pos_w_m.x() << ", " << req.pos_w_m.y() << ") m, heading "
+         << req.heading_rad << " rad:";
+    for (int h = 0; h < r.hypotheses_used; ++h) {
+      int blocked = 0;
+      float closest_m = std::numeric_limits<float>::infinity();
+      for (std::size_t j = 0; j < r.collides.size(); ++j) {
+        if (r.collides[j][static_cast<std::size_t>(h)]) ++blocked;
+        closest_m = std::min(closest_m, r.min_clearance_m[j][static_cast<std::size_t>(h)]);
+      }
+      line << " " << hypothesis_name(h) << " blocks " << blocked << "/" << r.collides.size() << " (closest clearance "
+           << closest_m << " m";
+      // The occupied voxel nearest the vehicle, relative to it: a spurious one at the vehicle
+      // blocks every trajectory alike.
+      if (static_cast<std::size_t>(h) < occupied.size() && !occupied[static_cast<std::size_t>(h)].empty()) {
+        Eigen::Vector3f nearest = occupied[static_cast<std::size_t>(h)].front();
+        const Eigen::Vector3f at = req.pos_w_m.cast<float>();
+        for (const Eigen::Vector3f& v : occupied[static_cast<std::size_t>(h)])
+          if ((v - at).norm() < (nearest - at).norm()) nearest = v;
+        const Eigen::Vector3f d = nearest - at;
+        line << ", nearest voxel at (" << d.x() << ", " << d.y() << ", " << d.z() << ") m of "
+             << occupied[static_cast<std::size_t>(h)].size();
+      }
+      line << ")";
+    }
+    if (suppressed > 0) line << " (" << suppressed << " more not logged)";
+  }
+
   void publish_path(const msg::Trajectory& t) {
     nav_msgs::msg::Path path;
     path.header().stamp().sec(static_cast<std::int32_t>(t.header().t_ns() / 1'000'000'000));
@@ -336,6 +376,7 @@ class PlannerComponent final : public runtime::Component {
   mutable std::mutex mutex_;
   std::optional<StateSample> state_;
   runtime::StampOrder state_order_{10'000'000'000, 20, runtime::StampOrder::Repeat::kAccept};
+  runtime::StampOrder map_order_{10'000'000'000, 20};
   std::optional<std::int64_t> last_map_t_ns_;
   std::shared_ptr<const MapInput> last_map_;  // guarded by mutex_
   std::int64_t last_plan_t_ns_ = 0;           // guarded by mutex_
@@ -352,7 +393,8 @@ class PlannerComponent final : public runtime::Component {
   std::atomic<std::uint64_t>& no_state_;
   std::atomic<std::uint64_t>& failed_;
   std::atomic<std::uint64_t>& replans_;
-  runtime::RateLimiter mismatch_log_{std::chrono::seconds(10)}, fail_log_{std::chrono::seconds(5)};
+  runtime::RateLimiter mismatch_log_{std::chrono::seconds(10)}, fail_log_{std::chrono::seconds(5)},
+      unsafe_log_{std::chrono::seconds(2)};
   runtime::Publisher<msg::TrajectoryPubSubType> trajectory_pub_;
   runtime::Publisher<nav_msgs::msg::PathPubSubType> path_pub_;
   runtime::Subscriber<msg::VehicleStatePubSubType> states_;

@@ -11,6 +11,7 @@
 #include "mav_runtime/lockstep.hpp"
 #include "mav_runtime/process_stats.hpp"
 #include "mav_runtime/pubsub.hpp"
+#include "mav_runtime/validators.hpp"
 #include "mav_security/check.hpp"
 #include "mav_systemPubSubTypes.h"
 #include "rosgraph_msgsPubSubTypes.h"
@@ -175,12 +176,20 @@ int run_component(int argc, char** argv, const ComponentSpec& spec) {
     Clock& clock = flags.use_sim_time ? static_cast<Clock&>(sim_clock) : wall_clock;
     // A member's samples belong to the tick after the one that wrote them (lockstep.hpp).
     if (member) participant.set_source_clock([&sim_clock] { return sim_clock.now_ns() + 1; });
+    StampOrder clock_order(10'000'000'000LL, 20);  // outlives clock_sub, whose validator holds it
     Subscriber<rosgraph_msgs::msg::ClockPubSubType> clock_sub;
     if (flags.use_sim_time && !member) {
       clock_sub = make_subscriber<rosgraph_msgs::msg::ClockPubSubType>(
           participant, topic_name(flags.vehicle_id, Stream::kClock), "state",
           [&](const rosgraph_msgs::msg::Clock& c, const ReceiveInfo&) {
-            sim_clock.set_time_ns(static_cast<std::int64_t>(c.clock().sec()) * 1'000'000'000LL + c.clock().nanosec());
+            sim_clock.set_time_ns(StampOrder::to_ns(c.clock().sec(), c.clock().nanosec()));
+          },
+          // One time decades ahead, taken, would stop this component's clock-driven work for
+          // good (SimClock never goes back): the controller stopped stepping, the planner found
+          // every state stale (mav fly --garbage). Jumps over 10 s are refused.
+          [&clock_order](const rosgraph_msgs::msg::Clock& c) -> std::optional<std::string> {
+            if (auto bad = check_clock(c)) return bad;
+            return clock_order.check(StampOrder::to_ns(c.clock().sec(), c.clock().nanosec()));
           });
     }
     std::atomic<Component*> ticking{nullptr};

@@ -6,6 +6,7 @@
 #include "mav_runtime/lockstep.hpp"
 #include "mav_runtime/pubsub.hpp"
 #include "mav_runtime/topics.hpp"
+#include "mav_runtime/validators.hpp"
 #include "mav_simPubSubTypes.h"
 #include "rosgraph_msgsPubSubTypes.h"
 
@@ -84,6 +85,10 @@ struct LockstepMember::Impl {
     acks.publish(ack);
   }
 
+  // A tick decades ahead, taken, would end the flight's time for this member: refused (10 s),
+  // a repeated tick let through (on_clock).
+  StampOrder clock_order{10'000'000'000LL, 20, StampOrder::Repeat::kAccept};
+
   void on_clock(std::int64_t t_ns) {
     // A repeated tick (the simulator republishes a step nobody finished) is run again: nothing
     // new is due, and the ack goes out once more.
@@ -125,7 +130,11 @@ void LockstepMember::start() {
   impl_->clock = make_subscriber<rosgraph_msgs::msg::ClockPubSubType>(
       impl_->participant, topic_name(impl_->vehicle_id, Stream::kClock), "state",
       [this](const rosgraph_msgs::msg::Clock& c, const ReceiveInfo&) {
-        impl_->on_clock(static_cast<std::int64_t>(c.clock().sec()) * 1'000'000'000LL + c.clock().nanosec());
+        impl_->on_clock(StampOrder::to_ns(c.clock().sec(), c.clock().nanosec()));
+      },
+      [this](const rosgraph_msgs::msg::Clock& c) -> std::optional<std::string> {
+        if (auto bad = check_clock(c)) return bad;
+        return impl_->clock_order.check(StampOrder::to_ns(c.clock().sec(), c.clock().nanosec()));
       });
   impl_->announcer = std::jthread([this](std::stop_token stop) { impl_->announce(stop); });
 }

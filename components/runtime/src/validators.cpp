@@ -67,13 +67,44 @@ std::optional<std::string> check_imu(const sensor_msgs::msg::Imu& imu) {
 
 std::optional<std::string> check_camera_info(const sensor_msgs::msg::CameraInfo& info) {
   if (info.width() == 0 || info.height() == 0) return "empty image size";
+  // Larger than any camera this system flies: a size from a corrupt sample would become the size
+  // every later image and depth map is checked against (the mapper took 10841x60278 from one).
+  if (info.width() > kMaxCameraSidePx || info.height() > kMaxCameraSidePx) {
+    return "image size " + std::to_string(info.width()) + "x" + std::to_string(info.height()) + " above " +
+           std::to_string(kMaxCameraSidePx) + " px a side";
+  }
   for (double v : info.k()) {
     if (!std::isfinite(v)) return "intrinsics are not finite";
   }
   for (double v : info.d()) {
     if (!std::isfinite(v)) return "distortion is not finite";
   }
-  if (info.k()[0] <= 0 || info.k()[4] <= 0) return "focal lengths must be positive";
+  if (info.d().size() > 16) return std::to_string(info.d().size()) + " distortion coefficients (at most 16)";
+  const auto& k = info.k();
+  if (k[0] <= 0 || k[4] <= 0) return "focal lengths must be positive";
+  // K = [fx s cx; 0 fy cy; 0 0 1] (REP 104): the bottom row is exact in every real calibration.
+  if (k[3] != 0.0 || k[6] != 0.0 || k[7] != 0.0 || k[8] != 1.0) return "K is not [fx s cx; 0 fy cy; 0 0 1]";
+  const double w = static_cast<double>(info.width()), h = static_cast<double>(info.height());
+  if (k[2] < 0.0 || k[2] > w || k[5] < 0.0 || k[5] > h) return "principal point outside the image";
+  // A field of view below ~0.06 degrees or focal lengths far apart is no camera either.
+  if (k[0] > 1000.0 * w || k[4] > 1000.0 * h || k[0] > 10.0 * k[4] || k[4] > 10.0 * k[0]) {
+    return "focal lengths fx " + std::to_string(k[0]) + ", fy " + std::to_string(k[4]) + " px implausible for " +
+           std::to_string(info.width()) + "x" + std::to_string(info.height());
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> check_not_ahead(std::int64_t t_ns, std::int64_t now_ns, std::int64_t max_ahead_ns) {
+  if (t_ns <= now_ns) return std::nullopt;
+  // In uint64: t_ns - now_ns can exceed INT64_MAX (a stamp near +2^63, a clock near -2^63).
+  const std::uint64_t ahead_ns = static_cast<std::uint64_t>(t_ns) - static_cast<std::uint64_t>(now_ns);
+  if (max_ahead_ns >= 0 && ahead_ns <= static_cast<std::uint64_t>(max_ahead_ns)) return std::nullopt;
+  return "stamped " + std::to_string(ahead_ns / 1'000'000) + " ms ahead of this component's clock";
+}
+
+std::optional<std::string> check_clock(const rosgraph_msgs::msg::Clock& clock) {
+  if (clock.clock().sec() < 0) return "negative time";
+  if (clock.clock().nanosec() >= 1'000'000'000u) return "nanosec " + std::to_string(clock.clock().nanosec()) + " >= 1e9";
   return std::nullopt;
 }
 

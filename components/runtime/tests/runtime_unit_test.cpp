@@ -154,6 +154,56 @@ TEST(Validators, CompressedImageSignature) {
   EXPECT_TRUE(check_compressed_image(c));
 }
 
+// The mapper took a corrupt camera_info's 10841x60278 as the camera's size and dropped every true
+// depth map after it (mav fly --garbage): sizes, K's form and the principal point are checked.
+TEST(Validators, CameraInfoMustDescribeACameraThatCouldExist) {
+  sensor_msgs::msg::CameraInfo info;
+  info.width(640);
+  info.height(480);
+  info.k({400, 0, 319.5, 0, 400, 239.5, 0, 0, 1});
+  info.d({0.1, -0.05, 0, 0, 0});
+  EXPECT_FALSE(check_camera_info(info));
+  auto with = [&](auto change) {
+    sensor_msgs::msg::CameraInfo c = info;
+    change(c);
+    return check_camera_info(c);
+  };
+  EXPECT_EQ(*with([](auto& c) { c.width(10841); c.height(60278); }), "image size 10841x60278 above 16384 px a side");
+  EXPECT_EQ(*with([](auto& c) { c.height(0); }), "empty image size");
+  EXPECT_EQ(*with([](auto& c) { c.k()[8] = 0.5; }), "K is not [fx s cx; 0 fy cy; 0 0 1]");
+  EXPECT_EQ(*with([](auto& c) { c.k()[3] = 1e-9; }), "K is not [fx s cx; 0 fy cy; 0 0 1]");
+  EXPECT_EQ(*with([](auto& c) { c.k()[2] = 700; }), "principal point outside the image");
+  EXPECT_EQ(*with([](auto& c) { c.k()[5] = -1; }), "principal point outside the image");
+  EXPECT_EQ(*with([](auto& c) { c.k()[4] = -400; }), "focal lengths must be positive");
+  EXPECT_TRUE(with([](auto& c) { c.k()[0] = 1e9; }));
+  EXPECT_TRUE(with([](auto& c) { c.k()[0] = 4000.5; }));  // fx 10 x fy: no camera
+  EXPECT_TRUE(with([](auto& c) { c.d().resize(17); }));
+  EXPECT_EQ(*with([](auto& c) { c.k()[1] = NAN; }), "intrinsics are not finite");
+  EXPECT_FALSE(with([](auto& c) { c.d().clear(); }));  // no distortion given: a pinhole
+}
+
+TEST(Validators, ClockIsWellFormed) {
+  rosgraph_msgs::msg::Clock c;
+  c.clock().sec(12);
+  c.clock().nanosec(999'999'999);
+  EXPECT_FALSE(check_clock(c));
+  c.clock().nanosec(1'000'000'000);
+  EXPECT_EQ(*check_clock(c), "nanosec 1000000000 >= 1e9");
+  c.clock().nanosec(0);
+  c.clock().sec(-1);
+  EXPECT_EQ(*check_clock(c), "negative time");
+}
+
+TEST(Validators, NotAheadOfTheReceiversClock) {
+  const std::int64_t s = 1'000'000'000;
+  EXPECT_FALSE(check_not_ahead(10 * s, 12 * s, 5 * s));  // behind: the caller's order rules apply
+  EXPECT_FALSE(check_not_ahead(17 * s, 12 * s, 5 * s));  // exactly the tolerance
+  EXPECT_EQ(*check_not_ahead(17 * s + 1'000'000, 12 * s, 5 * s), "stamped 5001 ms ahead of this component's clock");
+  // Across the whole int64 range without overflow (a far stamp against a far clock).
+  EXPECT_TRUE(check_not_ahead(std::numeric_limits<std::int64_t>::max(), std::numeric_limits<std::int64_t>::min(), 5 * s));
+  EXPECT_FALSE(check_not_ahead(std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::max(), 5 * s));
+}
+
 TEST(Validators, StampOrderRejectsStaleAndDuplicate) {
   StampOrder order(1'000'000'000);
   EXPECT_FALSE(order.check(100));

@@ -127,7 +127,7 @@ VoFlightReport run_vo_flight(const VoFlightOptions& o) {
       p_meas = p0 + o.metric_position_scale * (s.p_world_m - p0);
     }
     if (o.metric_position_noise_m > 0.0) p_meas += o.metric_position_noise_m * Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
-    vo.add_metric_position(ns(t), p_meas);
+    if (t >= o.metric_position_from_s - 1e-12) vo.add_metric_position(ns(t), p_meas);
     const Eigen::Isometry3d T_wc_true = T_world_body(s) * vo_opt.T_body_cam;
     world::FrameParams fp;
     fp.noise_seed = static_cast<std::uint64_t>(i);

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "rosgraph_msgs.h"
 #include "sensor_msgs.h"
 
 namespace mav::runtime {
@@ -16,11 +17,21 @@ std::optional<std::string> check_image(const sensor_msgs::msg::Image& image);
 std::optional<std::string> check_compressed_image(const sensor_msgs::msg::CompressedImage& image);
 /// Finite rates and accelerations, within physical bounds (|w| < 35 rad/s, |a| < 160 m/s^2).
 std::optional<std::string> check_imu(const sensor_msgs::msg::Imu& imu);
-/// Finite intrinsics with positive focal lengths and a non-empty image size.
+/// Largest image side a camera_info may give, px.
+inline constexpr std::uint32_t kMaxCameraSidePx = 16384;
+/// A camera that could exist: image size in [1, kMaxCameraSidePx] a side, finite intrinsics
+/// with K = [fx s cx; 0 fy cy; 0 0 1], positive and plausible focal lengths, the principal point
+/// inside the image, at most 16 finite distortion coefficients.
 std::optional<std::string> check_camera_info(const sensor_msgs::msg::CameraInfo& info);
+/// A well-formed time (sec >= 0, nanosec < 1e9); the order is the caller's (StampOrder).
+std::optional<std::string> check_clock(const rosgraph_msgs::msg::Clock& clock);
 /// Limits finite and ordered (0 <= min < max); any range value, as REP 117 gives NaN (no valid
 /// reading) and +-inf (too close / no return) a meaning.
 std::optional<std::string> check_range(const sensor_msgs::msg::Range& range);
+
+/// Refuses a stamp more than max_ahead_ns after `now_ns` (the receiver's clock): a sample from
+/// the future is a corrupt one, and taken it makes every true sample after it "not newer".
+std::optional<std::string> check_not_ahead(std::int64_t t_ns, std::int64_t now_ns, std::int64_t max_ahead_ns);
 
 /// Bytes per pixel of a ROS image encoding ("mono8" 1, "rgb8" 3, "mono16" 2, ...); 0 if unknown.
 std::uint32_t bytes_per_pixel(const std::string& encoding);

@@ -46,6 +46,9 @@ struct VoFlightOptions {
   /// bootstrap's unit: what the VO's internal scale drift looks like from the inside).
   double metric_position_scale = 1.0;
   double metric_position_scale_after_s = 0.0;
+  /// No metric position before this time, s (the vehicle's state comes over the radio link and
+  /// its first samples reach the base station after the VO has taken its first keyframe).
+  double metric_position_from_s = 0.0;
   /// Image noise of the renderer, levels.
   double image_noise_sigma = 1.0;
   /// JPEG round trip of every frame at this quality (the video link: config/sensors/sim.yaml
