@@ -5,6 +5,9 @@
 #include <cmath>
 #include <filesystem>
 #include <ios>
+#include <map>
+#include <utility>
+#include <vector>
 #include <sstream>
 
 namespace mav::config {
@@ -17,6 +20,44 @@ std::string scalar_text(const YAML::Node& n) {
   if (n.IsSequence()) return "a list";
   if (n.IsMap()) return "a mapping";
   return "nothing";
+}
+
+/// Refuses a mapping that gives one key twice. YAML 1.2 forbids it, but yaml-cpp keeps both and
+/// answers lookups with the first: deploy/vehicle.yaml had each `backoff_s` twice (0.1 and
+/// 0.5) and nobody could tell which one ruled. Walks the tree iteratively (a fuzzed file can
+/// nest deeply).
+void check_unique_keys(const YAML::Node& root, const std::string& file) {
+  std::vector<std::pair<YAML::Node, std::string>> todo{{root, ""}};
+  // Aliases are shared, not copied: a file of aliases to aliases ("billion laughs") or to an
+  // enclosing node would expand without end. No real config comes near this many nodes.
+  constexpr std::size_t kMaxNodes = 1'000'000;
+  std::size_t visited = 0;
+  while (!todo.empty()) {
+    if (++visited > kMaxNodes) {
+      throw ConfigError(file, "", "at most " + std::to_string(kMaxNodes) + " nodes once aliases are expanded",
+                        "more (aliases of aliases, or one inside its own anchor)");
+    }
+    auto [node, path] = todo.back();
+    todo.pop_back();
+    const auto join = [&path](const std::string& k) { return path.empty() ? k : path + "." + k; };
+    if (node.IsMap()) {
+      std::map<std::string, int> first_line;
+      for (const auto& kv : node) {
+        const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
+        if (kv.first.IsScalar()) {
+          const int line = kv.first.Mark().line + 1;
+          const auto [it, fresh] = first_line.emplace(key, line);
+          if (!fresh) {
+            throw ConfigError(file, join(key), "each key once in a mapping",
+                              "it twice (lines " + std::to_string(it->second) + " and " + std::to_string(line) + ")");
+          }
+        }
+        todo.emplace_back(kv.second, join(key));
+      }
+    } else if (node.IsSequence()) {
+      for (std::size_t i = 0; i < node.size(); ++i) todo.emplace_back(node[i], path + "[" + std::to_string(i) + "]");
+    }
+  }
 }
 
 }  // namespace
@@ -67,6 +108,7 @@ Node Node::load_file(const std::string& path) {
   try {
     auto impl = std::make_shared<Impl>();
     impl->node = YAML::LoadFile(path);
+    check_unique_keys(impl->node, path);
     return Node(impl, path, "");
   } catch (const YAML::BadFile&) {
     throw ConfigError(path, "", "a readable YAML file", "cannot open it");
@@ -82,6 +124,7 @@ Node Node::from_string(const std::string& yaml_text, const std::string& source_n
   try {
     auto impl = std::make_shared<Impl>();
     impl->node = YAML::Load(yaml_text);
+    check_unique_keys(impl->node, source_name);
     return Node(impl, source_name, "");
   } catch (const YAML::ParserException& e) {
     throw ConfigError(source_name, "line " + std::to_string(e.mark.line + 1), "valid YAML", e.msg);

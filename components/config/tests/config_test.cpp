@@ -104,3 +104,28 @@ TEST(Config, DirectoryIsNotAYamlFile) {
   EXPECT_NE(e.find(dir), std::string::npos) << e;
   EXPECT_NE(e.find("expected a readable YAML file, got a directory"), std::string::npos) << e;
 }
+
+// yaml-cpp keeps both entries of a repeated key and answers with the first (deploy/vehicle.yaml
+// had each backoff_s twice, 0.1 and 0.5): refused, naming both lines and the key's path.
+TEST(Config, RepeatedKeyIsRefusedWithBothLines) {
+  try {
+    mav::config::Node::from_string("restart:\n  backoff_s: 0.1\n  max: 3\n  backoff_s: 0.5\n", "deploy.yaml");
+    FAIL() << "a repeated key was accepted";
+  } catch (const mav::config::ConfigError& e) {
+    EXPECT_STREQ(e.what(), "deploy.yaml: key 'restart.backoff_s': expected each key once in a mapping, got it twice "
+                           "(lines 2 and 4)");
+  }
+  // In a mapping inside a list too; the same key in two mappings is fine.
+  EXPECT_THROW(mav::config::Node::from_string("hosts:\n  - {a: 1, a: 2}\n", "x.yaml"), mav::config::ConfigError);
+  EXPECT_NO_THROW(mav::config::Node::from_string("a: {k: 1}\nb: {k: 2}\n", "x.yaml"));
+}
+
+TEST(Config, AliasExpansionIsBounded) {
+  std::string yaml = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i <= 7; ++i) {
+    yaml += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) yaml += std::string(k ? ", " : "") + "*a" + std::to_string(i - 1);
+    yaml += "]\n";
+  }
+  EXPECT_THROW(mav::config::Node::from_string(yaml, "laughs.yaml"), mav::config::ConfigError);
+}
