@@ -27,7 +27,7 @@ mav_add_library(mav_controller_eval
   DEPS mav_controller_core mav_sim_core mav_world_core mav_common)
 
 # The node: build/bin/mav_controller.
-mav_add_component(controller SOURCES node/controller_node.cpp node/controller_node_options.cpp DEPS mav_controller_core)
+mav_add_component(controller SOURCES node/controller_node.cpp node/controller_msgs.cpp node/controller_node_options.cpp DEPS mav_controller_core)
 target_include_directories(mav_controller PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/node)
 
 if(MAV_BUILD_TESTS)

@@ -18,7 +18,7 @@ mav_add_library(mav_sim_core
   DEPS mav_config mav_common mav_world_core Eigen3::Eigen)
 
 # The node: build/bin/mav_sim.
-mav_add_component(sim SOURCES node/sim_node.cpp node/sim_node_options.cpp DEPS mav_sim_core)
+mav_add_component(sim SOURCES node/sim_node.cpp node/sim_msgs.cpp node/sim_node_options.cpp DEPS mav_sim_core)
 target_include_directories(mav_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/node)
 
 if(MAV_BUILD_TESTS)

@@ -79,8 +79,9 @@ set(src ${CMAKE_SOURCE_DIR}/components)
 
 mav_add_fuzzer(fuzz_cdr SOURCES fuzz_cdr.cpp DEPS mav_idl mav_introspection INCLUDES ${src}/runtime/include)
 mav_add_fuzzer(fuzz_validators
-  SOURCES fuzz_validators.cpp ${src}/runtime/src/validators.cpp
-  DEPS mav_idl mav_msgconv mav_controller_core mav_sim_core INCLUDES ${src}/runtime/include)
+  SOURCES fuzz_validators.cpp ${src}/runtime/src/validators.cpp ${src}/controller/node/controller_msgs.cpp
+          ${src}/sim/node/sim_msgs.cpp
+  DEPS mav_idl mav_msgconv mav_controller_core mav_sim_core INCLUDES ${src}/runtime/include ${src}/controller/node ${src}/sim/node)
 mav_add_fuzzer(fuzz_config SOURCES fuzz_config.cpp DEPS mav_config)
 mav_add_fuzzer(fuzz_options
   SOURCES fuzz_options.cpp

@@ -20,6 +20,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "controller_msgs.hpp"
+#include "sim_msgs.hpp"
 #include "fuzz_support.hpp"
 #include "mav_controlPubSubTypes.h"
 #include "mav_controller/trajectory_check.hpp"
@@ -71,46 +73,15 @@ void fuzz_stamp_order(mav::fuzz::Input in) {
   }
 }
 
-mav::controller::Trajectory to_trajectory(const mav::msg::Trajectory& m) {
-  // As controller_node.cpp's from_msg.
-  mav::controller::Trajectory t;
-  t.stamp_t_ns = m.header().t_ns();
-  t.start_t_ns = m.start_t_ns();
-  t.library_index = m.library_index();
-  for (const auto& p : m.points()) {
-    mav::controller::TrajectoryPoint q;
-    q.t_from_start_s = p.t_from_start_s();
-    q.pos_w_m = Eigen::Vector3d(p.pos_w_m()[0], p.pos_w_m()[1], p.pos_w_m()[2]);
-    q.vel_w_mps = Eigen::Vector3d(p.vel_w_mps()[0], p.vel_w_mps()[1], p.vel_w_mps()[2]);
-    q.yaw_rad = p.yaw_rad();
-    t.points.push_back(q);
-  }
-  return t;
-}
-
 void fuzz_trajectory(mav::fuzz::Input in, bool has_last_stamp) {
   double pos[3];
   std::int64_t last_stamp_t_ns = 0;
   if (!take(in, pos[0]) || !take(in, pos[1]) || !take(in, pos[2]) || !take(in, last_stamp_t_ns)) return;
   mav::msg::Trajectory m;
   if (!decode<mav::msg::TrajectoryPubSubType>(in, m)) return;
-  const auto check = mav::controller::check_trajectory(to_trajectory(m), Eigen::Vector3d(pos[0], pos[1], pos[2]),
+  const auto check = mav::controller::check_trajectory(mav::controller::from_msg(m), Eigen::Vector3d(pos[0], pos[1], pos[2]),
                                                        has_last_stamp, last_stamp_t_ns, {});
   if (!check.ok()) (void)mav::controller::to_string(check.reason);
-}
-
-mav::sim::AttitudeSetpoint to_setpoint(const mav::msg::AttitudeCommand& c) {
-  // As sim_node.cpp's to_setpoint: the wire enumerator values are cast, unknown ones included.
-  mav::sim::AttitudeSetpoint s;
-  s.roll_rad = c.roll_rad();
-  s.pitch_rad = c.pitch_rad();
-  s.yaw_mode = static_cast<mav::sim::YawMode>(c.yaw_mode());
-  s.yaw_rad = c.yaw_rad();
-  s.yaw_rate_radps = c.yaw_rate_radps();
-  s.vertical_mode = static_cast<mav::sim::VerticalMode>(c.vertical_mode());
-  s.climb_rate_mps = c.climb_rate_mps();
-  s.thrust_normalised = c.thrust_normalised();
-  return s;
 }
 
 void fuzz_command(mav::fuzz::Input in) {
@@ -118,7 +89,7 @@ void fuzz_command(mav::fuzz::Input in) {
   if (!take(in, t_s)) return;
   mav::msg::AttitudeCommand m;
   if (!decode<mav::msg::AttitudeCommandPubSubType>(in, m)) return;
-  const mav::sim::AttitudeSetpoint s = to_setpoint(m);
+  const mav::sim::AttitudeSetpoint s = mav::sim::to_setpoint(m);
   const auto reason = mav::sim::check_command(s, {});
   if (reason) (void)mav::sim::to_string(*reason);
   // The guard's clock is the simulator's: finite and non-decreasing.
