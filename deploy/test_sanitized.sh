@@ -26,8 +26,10 @@ cmake --build "$build" -j "${MAV_JOBS:-2}" > "$build/build.log" 2>&1 || { tail -
 built=$(date +%s)
 echo "test_sanitized: $sanitizer build into $build in $((built - start)) s"
 
-# mcap_interop_test reads our files with the npm @mcap/core reader (no-op once installed).
+# mcap_interop_test reads our files with the npm @mcap/core reader, viewer_test checks the viewer
+# with the npm @foxglove/ws-protocol client (each a no-op once installed).
 sh "$root/tests/interop/mcap/install.sh" > /dev/null
+sh "$root/tests/interop/foxglove/install.sh" > /dev/null
 
 cd "$build"
 status=0
