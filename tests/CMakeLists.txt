@@ -9,7 +9,7 @@ mav_add_test(idl_roundtrip_test SOURCES integration/idl_roundtrip_test.cpp
 mav_add_test(cli_errors_test SOURCES integration/cli_errors_test.cpp DEPS mav_test_support
              LABELS integration TIMEOUT 120)
 mav_add_test(vertical_slice_test SOURCES integration/vertical_slice_test.cpp
-             DEPS mav_runtime mav_sensors_core mav_test_support LABELS e2e TIMEOUT 180)
+             DEPS mav_runtime mav_msgconv mav_sensors_core mav_test_support LABELS e2e TIMEOUT 180)
 mav_add_test(sim_lockstep_test SOURCES integration/sim_lockstep_test.cpp DEPS mav_runtime mav_test_support
              LABELS integration TIMEOUT 180)
 mav_add_test(sim_bad_command_test SOURCES integration/sim_bad_command_test.cpp DEPS mav_runtime mav_test_support
@@ -21,9 +21,9 @@ mav_add_test(vehicle_flight_test SOURCES integration/vehicle_flight_test.cpp DEP
 mav_add_test(controller_node_test SOURCES integration/controller_node_test.cpp DEPS mav_runtime mav_test_support
              LABELS integration TIMEOUT 120)
 mav_add_test(direct_vo_node_test SOURCES integration/direct_vo_node_test.cpp
-             DEPS mav_runtime mav_sensors_core mav_test_support LABELS e2e TIMEOUT 180)
+             DEPS mav_runtime mav_msgconv mav_sensors_core mav_test_support LABELS e2e TIMEOUT 180)
 mav_add_test(planning_nodes_test SOURCES integration/planning_nodes_test.cpp
-             DEPS mav_runtime mav_test_support Eigen3::Eigen octomap LABELS integration TIMEOUT 120)
+             DEPS mav_runtime mav_msgconv mav_test_support Eigen3::Eigen octomap LABELS integration TIMEOUT 120)
 mav_add_test(mission_flight_test SOURCES integration/mission_flight_test.cpp
              DEPS mav_test_support nlohmann_json::nlohmann_json LABELS e2e TIMEOUT 240)
 mav_add_test(bag_test SOURCES integration/bag_test.cpp
@@ -36,7 +36,7 @@ mav_add_test(fault_flight_test SOURCES integration/fault_flight_test.cpp
              DEPS mav_test_support nlohmann_json::nlohmann_json LABELS e2e TIMEOUT 240)
 if(TARGET mav_viewer)
   mav_add_test(viewer_test SOURCES integration/viewer_test.cpp
-               DEPS mav_runtime mav_test_support nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc
+               DEPS mav_runtime mav_msgconv mav_test_support nlohmann_json::nlohmann_json opencv_imgcodecs opencv_imgproc
                LABELS integration TIMEOUT 420)
   add_dependencies(viewer_test mav_viewer)
 endif()

@@ -20,6 +20,7 @@ mav_add_library(mav_sensors_core
     src/path_state.cpp
     src/depth_colormap.cpp
     src/depth_png.cpp
+    src/depth_u16.cpp
     src/tum_text.cpp
     src/tum_dataset.cpp
     src/export_files.cpp

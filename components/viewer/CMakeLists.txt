@@ -45,7 +45,7 @@ target_link_libraries(mav_viewer_net PRIVATE websocketpp::websocketpp PkgConfig:
 set_target_properties(mav_viewer_net PROPERTIES CXX_STANDARD 17 POSITION_INDEPENDENT_CODE ON)
 
 mav_add_component(viewer SOURCES node/viewer_node.cpp node/live_view.cpp
-                  DEPS mav_viewer_core mav_viewer_net mav_monitor_core mav_files)
+                  DEPS mav_viewer_core mav_viewer_net mav_monitor_core mav_files mav_msgconv)
 target_include_directories(mav_viewer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/node)
 
 if(MAV_BUILD_TESTS)

@@ -10,6 +10,7 @@
 #include <mutex>
 
 #include "dds_test_domain.hpp"
+#include "mav_msgconv/depth_map_conversions.hpp"
 #include "mav_perceptionPubSubTypes.h"
 #include "mav_runtime/pubsub.hpp"
 #include "mav_runtime/topics.hpp"
@@ -69,12 +70,12 @@ TEST(DirectVoNode, TracksARecordedFlightWithMetricScaleAndPublishesDepth) {
       [&](const msg::DepthMap& m, const runtime::ReceiveInfo&) {
         std::lock_guard<std::mutex> lock(mutex);
         ++depth_maps;
-        EXPECT_EQ(m.inv_depth_per_m().size(), static_cast<std::size_t>(m.width()) * m.height());
-        for (std::size_t i = 0; i < m.inv_depth_per_m().size(); ++i) {
-          if (m.inv_depth_per_m()[i] <= 0.0f) continue;
-          ++depth_valid_pixels;
-          if (!(m.inv_depth_var()[i] > 0.0f)) ++depth_bad_variance;
-        }
+        // Semi-dense: only pixels with an estimate travel, each with a positive inverse depth
+        // and variance (check_depth_pixels is what the mapper and viewer accept).
+        const auto bad = mav::msgconv::check_depth_pixels(m);
+        EXPECT_FALSE(bad) << *bad;
+        depth_valid_pixels += m.pixel_index().size();
+        for (float var : m.inv_depth_var()) depth_bad_variance += !(var > 0.0f);
       });
   auto heartbeat_sub = runtime::make_subscriber<msg::HeartbeatPubSubType>(
       participant, runtime::topic_name("mav1", runtime::Stream::kHeartbeat), "status",

@@ -16,6 +16,7 @@
 #include <octomap/OcTree.h>
 
 #include "dds_test_domain.hpp"
+#include "mav_msgconv/depth_map_conversions.hpp"
 #include "mav_mappingPubSubTypes.h"
 #include "mav_perceptionPubSubTypes.h"
 #include "mav_planningPubSubTypes.h"
@@ -61,15 +62,14 @@ msg::DepthMap depth_map(std::int64_t t_ns, std::uint32_t seq, int u_min, int u_m
   const Eigen::Quaterniond q(R);
   m.keyframe_quat_w_c({q.x(), q.y(), q.z(), q.w()});
   m.scale_m_per_unit(1.0f);
-  std::vector<float> inv(static_cast<std::size_t>(width) * height, 0.0f), var(inv.size(), 0.0f);
+  cv::Mat inv(height, width, CV_32FC1, cv::Scalar(0.0f)), var(height, width, CV_32FC1, cv::Scalar(0.0f));
   for (int v = 0; v < height; ++v) {
     for (int u = u_min; u <= u_max && u < width; ++u) {
-      inv[static_cast<std::size_t>(v) * width + u] = static_cast<float>(1.0 / depth_m);
-      var[static_cast<std::size_t>(v) * width + u] = 1e-4f;  // sigma 0.01 /m: the three hypotheses agree
+      inv.at<float>(v, u) = static_cast<float>(1.0 / depth_m);
+      var.at<float>(v, u) = 1e-4f;  // sigma 0.01 /m: the three hypotheses agree
     }
   }
-  m.inv_depth_per_m(std::move(inv));
-  m.inv_depth_var(std::move(var));
+  mav::msgconv::set_depth_pixels(m, inv, var);
   return m;
 }
 

@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "dds_test_domain.hpp"
+#include "mav_msgconv/depth_map_conversions.hpp"
 #include "mav_controlPubSubTypes.h"
 #include "mav_mappingPubSubTypes.h"
 #include "mav_perceptionPubSubTypes.h"
@@ -118,12 +119,9 @@ class Scene {
     d.header().frame_id("cam_front");
     d.width(kDepthW);
     d.height(kDepthH);
-    std::vector<float> inv(kDepthW * kDepthH, 0.0f);
-    for (int r = 0; r < kDepthH; ++r) {
-      for (int col = 0; col < kDepthW / 2; ++col) inv[r * kDepthW + col] = 2.0f;  // 0.5 m: near, red
-    }
-    d.inv_depth_per_m(inv);
-    d.inv_depth_var(std::vector<float>(inv.size(), 0.01f));
+    cv::Mat inv(kDepthH, kDepthW, CV_32FC1, cv::Scalar(0.0f));
+    inv(cv::Rect(0, 0, kDepthW / 2, kDepthH)).setTo(2.0f);  // 0.5 m: near, red
+    mav::msgconv::set_depth_pixels(d, inv, cv::Mat(kDepthH, kDepthW, CV_32FC1, cv::Scalar(0.01f)));
     depth_.publish(d);
 
     mav::msg::VoPose v;

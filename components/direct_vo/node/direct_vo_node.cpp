@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "geometry_msgsPubSubTypes.h"
+#include "mav_msgconv/depth_map_conversions.hpp"
 #include "mav_msgconv/sensor_conversions.hpp"
 #include "mav_perceptionPubSubTypes.h"
 #include "mav_runtime/component.hpp"
@@ -366,26 +367,13 @@ class VoComponent final : public runtime::Component {
     m.header().frame_id("cam_front");
     m.keyframe_id(static_cast<std::uint32_t>(vo.keyframe_id()));
     m.keyframe_t_ns(keyframe_t_ns_);
-    m.width(static_cast<std::uint32_t>(inv.cols));
-    m.height(static_cast<std::uint32_t>(inv.rows));
     m.fx_px(cam.fx);
     m.fy_px(cam.fy);
     m.cx_px(cam.cx);
     m.cy_px(cam.cy);
     set_pose(vo.T_world_keyframe(), m.keyframe_pos_w_m(), m.keyframe_quat_w_c());
     m.scale_m_per_unit(static_cast<float>(r.scale));
-    std::vector<float> inv_out(inv.total()), var_out(inv.total());
-    for (int v = 0; v < inv.rows; ++v) {
-      const float* a = inv.ptr<float>(v);
-      const float* b = var.ptr<float>(v);
-      for (int u = 0; u < inv.cols; ++u) {
-        const bool valid = std::isfinite(a[u]) && std::isfinite(b[u]) && a[u] > 0.0f;
-        inv_out[static_cast<std::size_t>(v) * inv.cols + u] = valid ? a[u] : 0.0f;  // IDL: 0 where invalid
-        var_out[static_cast<std::size_t>(v) * inv.cols + u] = valid ? b[u] : 0.0f;
-      }
-    }
-    m.inv_depth_per_m(std::move(inv_out));
-    m.inv_depth_var(std::move(var_out));
+    msgconv::set_depth_pixels(m, inv, var);  // the pixels with an estimate only (semi-dense)
     depth_pub_.publish(m);
   }
 

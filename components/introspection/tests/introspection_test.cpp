@@ -340,6 +340,7 @@ TEST(Introspection, DepthMapDecodesFloatSequencesAndArrays) {
   dm.keyframe_quat_w_c({0.0, 0.0, 0.70710678, 0.70710678});
   dm.scale_m_per_unit(0.8f);
   for (int i = 0; i < 12; ++i) {
+    dm.pixel_index().push_back(static_cast<std::uint32_t>(3 * i + 1));
     dm.inv_depth_per_m().push_back(i % 5 == 0 ? 0.0f : 0.1f * static_cast<float>(i));
     dm.inv_depth_var().push_back(0.001f * static_cast<float>(i));
   }
@@ -359,6 +360,7 @@ TEST(Introspection, DepthMapDecodesFloatSequencesAndArrays) {
   EXPECT_EQ(as_vector<double>(v["keyframe_pos_w_m"]), as_vector(dm.keyframe_pos_w_m()));
   EXPECT_EQ(as_vector<double>(v["keyframe_quat_w_c"]), as_vector(dm.keyframe_quat_w_c()));
   EXPECT_EQ(static_cast<float>(v["scale_m_per_unit"].as_double()), 0.8f);
+  EXPECT_EQ(as_vector<std::uint32_t>(v["pixel_index"]), dm.pixel_index());
   const auto inv = as_vector<float>(v["inv_depth_per_m"]);
   ASSERT_EQ(inv.size(), 12u);
   for (std::size_t i = 0; i < inv.size(); ++i) {

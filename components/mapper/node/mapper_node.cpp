@@ -30,6 +30,7 @@
 #include "mav_geometry/pose_history.hpp"
 #include "mav_mapper/multi_hypothesis_map.hpp"
 #include "mav_mappingPubSubTypes.h"
+#include "mav_msgconv/depth_map_conversions.hpp"
 #include "mav_msgconv/sensor_conversions.hpp"
 #include "mav_perceptionPubSubTypes.h"
 #include "mav_runtime/component.hpp"
@@ -218,13 +219,7 @@ class MapperComponent final : public runtime::Component {
 
   std::optional<std::string> check_depth_map(const msg::DepthMap& m) const {
     if (m.vehicle_id() != ctx_.vehicle_id) return "depth map of vehicle '" + m.vehicle_id() + "'";
-    const std::size_t n = static_cast<std::size_t>(m.width()) * m.height();
-    if (m.width() == 0 || m.height() == 0 || m.width() > 8192 || m.height() > 8192)
-      return "depth map size " + std::to_string(m.width()) + "x" + std::to_string(m.height());
-    if (m.inv_depth_per_m().size() != n || m.inv_depth_var().size() != n)
-      return "depth map of " + std::to_string(m.width()) + "x" + std::to_string(m.height()) + " carries " +
-             std::to_string(m.inv_depth_per_m().size()) + " inverse depths and " +
-             std::to_string(m.inv_depth_var().size()) + " variances";
+    if (auto bad = msgconv::check_depth_pixels(m)) return bad;
     if (!std::isfinite(m.fx_px()) || !std::isfinite(m.fy_px()) || m.fx_px() <= 0 || m.fy_px() <= 0 ||
         !std::isfinite(m.cx_px()) || !std::isfinite(m.cy_px()))
       return "depth map intrinsics not finite and positive";
@@ -241,10 +236,9 @@ class MapperComponent final : public runtime::Component {
     d.frame.fy_px = m.fy_px();
     d.frame.cx_px = m.cx_px();
     d.frame.cy_px = m.cy_px();
-    d.frame.inv_depth_per_m = cv::Mat(d.frame.height, d.frame.width, CV_32FC1,
-                                      const_cast<float*>(m.inv_depth_per_m().data())).clone();
-    d.frame.inv_depth_var = cv::Mat(d.frame.height, d.frame.width, CV_32FC1,
-                                    const_cast<float*>(m.inv_depth_var().data())).clone();
+    msgconv::DenseDepth dense = msgconv::to_dense_depth(m);
+    d.frame.inv_depth_per_m = std::move(dense.inv_depth_per_m);
+    d.frame.inv_depth_var = std::move(dense.inv_depth_var);
     d.pose_t_ns = m.keyframe_t_ns() > 0 ? m.keyframe_t_ns() : m.header().t_ns();
     d.R_ref_body = make_pose(m.keyframe_pos_w_m(), m.keyframe_quat_w_c()).linear() *
                    options_.T_body_cam.linear().transpose();

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -40,8 +41,20 @@ ImageResult to_gray_or_float(const sensor_msgs::msg::Image& msg) {
     if (!fits(msg, 4)) return {{}, "32FC1 image data shorter than step * height"};
     if (msg.is_bigendian()) return {{}, "big-endian 32FC1 is not supported"};
     r.image = wrap(msg, CV_32FC1).clone();
+  } else if (enc == "16UC1") {
+    // REP 118 depth: millimetres, 0 = no measurement (NaN here, as the depth PNGs read).
+    if (!fits(msg, 2)) return {{}, "16UC1 image data shorter than step * height"};
+    if (msg.is_bigendian()) return {{}, "big-endian 16UC1 is not supported"};
+    const cv::Mat mm = wrap(msg, CV_16UC1);
+    r.image.create(mm.size(), CV_32FC1);
+    for (int v = 0; v < mm.rows; ++v) {
+      const auto* in = mm.ptr<std::uint16_t>(v);
+      float* out = r.image.ptr<float>(v);
+      for (int u = 0; u < mm.cols; ++u)
+        out[u] = in[u] == 0 ? std::numeric_limits<float>::quiet_NaN() : 0.001f * static_cast<float>(in[u]);
+    }
   } else {
-    r.error = "encoding '" + enc + "' is not mono8, rgb8, bgr8 or 32FC1";
+    r.error = "encoding '" + enc + "' is not mono8, rgb8, bgr8, 32FC1 or 16UC1";
   }
   return r;
 }

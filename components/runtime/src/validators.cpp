@@ -137,7 +137,14 @@ std::optional<std::string> StampOrder::check(std::int64_t t_ns) {
     other_count_ = 0;
     return std::nullopt;
   }
-  // Refused: does it continue the refused samples' own timeline?
+  // Refused: does it continue the refused samples' own timeline? On a stream that repeats
+  // stamps (Repeat::kAccept: the estimator's camera-update state carries its IMU state's stamp,
+  // every 4th sample) a repeat neither extends nor breaks that timeline; counted as a break, it
+  // kept the streak below 4 for ever and a stream locked out behind one bad stamp never
+  // re-anchored.
+  if (repeat_ == Repeat::kAccept && other_count_ > 0 && t_ns == other_last_ns_) {
+    return "stamp " + std::to_string(t_ns) + " ns repeats a refused one (the last accepted: " + std::to_string(last_ns_) + ")";
+  }
   other_count_ = other_count_ > 0 && follows(other_last_ns_, t_ns) ? other_count_ + 1 : 1;
   other_last_ns_ = t_ns;
   if (reanchor_after_ > 0 && other_count_ >= reanchor_after_) {

@@ -244,6 +244,31 @@ TEST(Validators, StampOrderCanLetTheSameStampThroughTwice) {
   EXPECT_FALSE(order.check(101));
 }
 
+// The estimator's stream repeats every 4th stamp (its camera-update state carries the IMU
+// state's stamp). Locked out behind a bad stamp, it must still re-anchor: a repeat among the
+// refused samples neither extends nor breaks their run (it used to restart it, so the run never
+// reached 20 and the controller refused every state until a dropped frame broke the pattern).
+TEST(Validators, StampOrderReanchorsOnARefusedStreamThatRepeatsStamps) {
+  const std::int64_t far = 3'000'000'000'000'000'000LL, ms = 1'000'000;
+  StampOrder order(10'000 * ms, 20, StampOrder::Repeat::kAccept);
+  EXPECT_FALSE(order.check(far));
+  int refused = 0;
+  bool reanchored = false;
+  for (int i = 1; i <= 40 && !reanchored; ++i) {
+    const std::int64_t t = i * 5 * ms;
+    reanchored = !order.check(t);
+    refused += !reanchored;
+    if (!reanchored && i % 3 == 0) {
+      EXPECT_TRUE(order.check(t)) << "a repeat of a refused stamp is refused too";  // the same instant again
+      ++refused;
+    }
+  }
+  EXPECT_TRUE(reanchored);
+  EXPECT_EQ(refused, 19 + 6);  // 19 distinct stamps and the 6 repeats among them, then the 20th
+  EXPECT_FALSE(order.check(41 * 5 * ms));
+  EXPECT_TRUE(order.check(far));
+}
+
 // The gap between two stamps can exceed INT64_MAX; it is measured without overflow (UBSan found
 // the signed subtraction through tests/fuzz/fuzz_validators.cpp).
 TEST(Validators, StampOrderJumpAcrossTheWholeRange) {

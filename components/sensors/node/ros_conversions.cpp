@@ -1,5 +1,7 @@
 #include "ros_conversions.hpp"
 
+#include "mav_sensors/depth_u16.hpp"
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <cstring>
@@ -24,6 +26,14 @@ sensor_msgs::msg::Image to_image_msg(const cv::Mat& image, std::int64_t t_ns, co
   msg.step(static_cast<std::uint32_t>(row_bytes));
   msg.data().resize(row_bytes * image.rows);
   for (int r = 0; r < image.rows; ++r) std::memcpy(msg.data().data() + r * row_bytes, image.ptr(r), row_bytes);
+  return msg;
+}
+
+sensor_msgs::msg::Image to_depth_mm_msg(const cv::Mat& depth_m, std::int64_t t_ns, const std::string& frame_id) {
+  cv::Mat mm;
+  encode_depth_u16(depth_m, 1000.0, mm);
+  sensor_msgs::msg::Image msg = to_image_msg(mm, t_ns, frame_id);
+  msg.encoding("16UC1");
   return msg;
 }
 

@@ -14,6 +14,9 @@ builtin_interfaces::msg::Time to_stamp(std::int64_t t_ns);
 
 /// mono8 or 32FC1 image message from a CV_8UC1 / CV_32FC1 matrix, rows copied densely.
 sensor_msgs::msg::Image to_image_msg(const cv::Mat& image, std::int64_t t_ns, const std::string& frame_id);
+/// 16UC1 depth image in millimetres (REP 118; 0 = no measurement: sky, beyond 65.535 m) from a
+/// CV_32FC1 z depth in metres: half the bytes of 32FC1, which matters at 15 Hz of 640x480.
+sensor_msgs::msg::Image to_depth_mm_msg(const cv::Mat& depth_m, std::int64_t t_ns, const std::string& frame_id);
 /// JPEG-compressed image message; quality in [1, 100].
 sensor_msgs::msg::CompressedImage to_jpeg_msg(const cv::Mat& image, std::int64_t t_ns, const std::string& frame_id,
                                               int quality);

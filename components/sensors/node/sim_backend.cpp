@@ -119,7 +119,7 @@ class SimBackend final : public runtime::Component {
         // raw image (viewers, the monitor) and the true depth (oracle, reports) can wait.
         if (jpeg_pub_) jpeg_pub_.publish(to_jpeg_msg(f.image_u8, f.t_ns, options_.camera_frame_id, options_.jpeg_quality));
         image_pub_.publish(to_image_msg(f.image_u8, f.t_ns, options_.camera_frame_id));
-        if (!f.depth_m.empty()) depth_pub_.publish(to_image_msg(f.depth_m, f.t_ns, options_.camera_frame_id));
+        if (!f.depth_m.empty()) depth_pub_.publish(to_depth_mm_msg(f.depth_m, f.t_ns, options_.camera_frame_id));
         frames_->fetch_add(1);
       } else {
         down_info_.header().stamp(to_stamp(f.t_ns));

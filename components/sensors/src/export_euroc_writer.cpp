@@ -3,6 +3,7 @@
 
 #include "euroc_csv.hpp"
 #include "export_files.hpp"
+#include "mav_sensors/depth_u16.hpp"
 #include "export_writer.hpp"
 
 namespace mav::sensors::detail {
@@ -107,7 +108,7 @@ class EurocWriter final : public ExportWriter {
     write_png_file(mav0_ / "cam0" / "data" / name, frame.image_u8, png_compression_);
     frames_ << frame.t_ns << ',' << name << '\n';
     if (frame.depth_m.empty()) return;
-    const DepthPngCounts counts = encode_depth_png(frame.depth_m, kEurocDepthScale, depth_u16_);
+    const DepthU16Counts counts = encode_depth_u16(frame.depth_m, kEurocDepthScale, depth_u16_);
     valid_ += counts.valid;
     beyond_ += counts.beyond_range;
     write_png_file(mav0_ / "depth0" / "data" / name, depth_u16_, png_compression_);

@@ -44,16 +44,6 @@ void write_text_file(const std::filesystem::path& path, const std::string& conte
 void write_png_file(const std::filesystem::path& path, const cv::Mat& image, int compression);
 
 /// EuRoC's `key: {cols: 4, rows: 4, data: [16 numbers, row-major]}` YAML block.
-/// What encode_depth_png wrote: pixels with a finite positive depth, and those of them beyond
-/// the 16-bit range (written as 0).
-struct DepthPngCounts {
-  std::size_t valid = 0;
-  std::size_t beyond_range = 0;
-};
-/// depth_m (CV_32FC1 z depth, +inf for sky) into `out` (CV_16UC1): round(z x scale), 0 for sky,
-/// invalid or out of the 16-bit range (the "no measurement" of TUM and of our EuRoC depth0; a
-/// clamped value would be a wrong depth).
-DepthPngCounts encode_depth_png(const cv::Mat& depth_m, double scale, cv::Mat& out);
 std::string transform_yaml_block(const std::string& key, const Eigen::Isometry3d& T);
 
 }  // namespace mav::sensors::detail

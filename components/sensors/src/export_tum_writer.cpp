@@ -6,6 +6,7 @@
 
 #include "euroc_csv.hpp"
 #include "export_files.hpp"
+#include "mav_sensors/depth_u16.hpp"
 #include "export_writer.hpp"
 #include "mav_sensors/tum_dataset.hpp"
 
@@ -63,7 +64,7 @@ class TumWriter final : public ExportWriter {
     write_png_file(out_ / rgb_name, frame.image_u8, png_compression_);
     rgb_ << stamp << ' ' << rgb_name << '\n';
     if (frame.depth_m.empty()) return;
-    const DepthPngCounts counts = encode_depth_png(frame.depth_m, kDepthScale, depth_u16_);
+    const DepthU16Counts counts = encode_depth_u16(frame.depth_m, kDepthScale, depth_u16_);
     valid_ += counts.valid;
     beyond_ += counts.beyond_range;
     write_png_file(out_ / depth_name, depth_u16_, png_compression_);

@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 
 #include "mav_controlPubSubTypes.h"
+#include "mav_msgconv/depth_map_conversions.hpp"
 #include "mav_msgconv/sensor_conversions.hpp"
 #include "mav_sim/inner_loop.hpp"
 #include "mav_mappingPubSubTypes.h"
@@ -200,13 +201,13 @@ FlightWatch::FlightWatch(runtime::Participant& participant, const std::string& v
   subs_->true_depth = runtime::make_subscriber<sensor_msgs::msg::ImagePubSubType>(
       participant, topic(runtime::Stream::kTrueDepth), "sensor",
       [&s](const sensor_msgs::msg::Image& m, const runtime::ReceiveInfo&) {
-        if (m.encoding() != "32FC1" || m.data().size() != static_cast<std::size_t>(m.width()) * m.height() * 4) return;
+        if (runtime::check_image(m)) return;
         const std::int64_t t = msgconv::stamp_ns(m.header().stamp());
         std::lock_guard<std::mutex> lock(s.mutex);
-        if (!s.frames.wants(t)) return;  // most frames: no 1.2 MB copy
-        cv::Mat depth(static_cast<int>(m.height()), static_cast<int>(m.width()), CV_32FC1);
-        std::memcpy(depth.data, m.data().data(), m.data().size());
-        s.frames.on_true_depth(t, std::move(depth));
+        if (!s.frames.wants(t)) return;  // most frames: no conversion
+        msgconv::ImageResult depth = msgconv::to_gray_or_float(m);  // 16UC1 mm (or 32FC1 m) to metres
+        if (!depth.ok() || depth.image.type() != CV_32FC1) return;
+        s.frames.on_true_depth(t, std::move(depth.image));
       });
   subs_->vo = runtime::make_subscriber<msg::VoPosePubSubType>(
       participant, topic(runtime::Stream::kVoPose), "sensor_record",
@@ -214,13 +215,14 @@ FlightWatch::FlightWatch(runtime::Participant& participant, const std::string& v
         stage(PipelineStage::kVo, m.header().t_ns(), info);
       });
   subs_->depth = runtime::make_subscriber<msg::DepthMapPubSubType>(
-      participant, topic(runtime::Stream::kDepthMap), "bulk",  // 2.4 MB: best effort loses fragments
+      participant, topic(runtime::Stream::kDepthMap), "bulk",  // ~0.6 MB: best effort loses fragments
       [&s](const msg::DepthMap& m, const runtime::ReceiveInfo& info) {
         std::lock_guard<std::mutex> lock(s.mutex);
         s.latency.on_stage(PipelineStage::kDepth, m.header().t_ns(), info.source_t_ns);
-        if (m.inv_depth_per_m().size() == static_cast<std::size_t>(m.width()) * m.height())
-          s.frames.on_depth_map(m.keyframe_t_ns(), static_cast<int>(m.width()), static_cast<int>(m.height()),
-                                m.inv_depth_per_m().data());
+        if (msgconv::check_depth_pixels(m)) return;
+        const msgconv::DenseDepth dense = msgconv::to_dense_depth(m);
+        s.frames.on_depth_map(m.keyframe_t_ns(), static_cast<int>(m.width()), static_cast<int>(m.height()),
+                              dense.inv_depth_per_m.ptr<float>());
       });
   subs_->map = runtime::make_subscriber<msg::ObstacleMapPubSubType>(
       participant, topic(runtime::Stream::kObstacleMap), "sensor_record",

@@ -3,9 +3,21 @@
 #include <chrono>
 #include <cmath>
 
+#include "mav_msgconv/depth_map_conversions.hpp"
 #include "mav_viewer/depth_view.hpp"
 
 namespace mav::viewer {
+
+namespace {
+
+/// The semi-dense map (only its pixels with an estimate travel) as the inverted-jet picture.
+cv::Mat depth_jet(const msg::DepthMap& m, const sensors::DepthColormapOptions& colours) {
+  const msgconv::DenseDepth dense = msgconv::to_dense_depth(m);
+  const float* inv = dense.inv_depth_per_m.ptr<float>();
+  return inverse_depth_to_jet(std::span<const float>(inv, dense.inv_depth_per_m.total()), m.width(), m.height(), colours);
+}
+
+}  // namespace
 
 namespace {
 
@@ -235,7 +247,7 @@ void LiveView::encode_ws(std::int64_t clock_ns) {
   }
   if (auto [a, seq] = depth_.snapshot(); a && ws_due(kChDepth, seq)) {
     const auto& m = *a->msg;
-    const auto png = encode_png(inverse_depth_to_jet(m.inv_depth_per_m(), m.width(), m.height(), options_.depth_colours),
+    const auto png = encode_png(depth_jet(m, options_.depth_colours),
                                 options_.png_compression);
     ws_publish(kChDepth, seq, a->receive_t_ns,
                fg::compressed_image_json(m.header().t_ns(), m.header().frame_id(), "png", png));
@@ -365,7 +377,7 @@ void LiveView::encode_page(std::int64_t steady) {
     if (auto [a, seq] = depth_.snapshot(); a && seq != page_depth_seq_) {
       const auto& m = *a->msg;
       auto png = as_shared(encode_png(
-          inverse_depth_to_jet(m.inv_depth_per_m(), m.width(), m.height(), options_.depth_colours),
+          depth_jet(m, options_.depth_colours),
           options_.png_compression));
       std::lock_guard<std::mutex> lock(page_mutex_);
       depth_png_ = std::move(png);

@@ -14,6 +14,7 @@
 
 #include "live_view.hpp"
 #include "mav_files/atomic_file.hpp"
+#include "mav_msgconv/depth_map_conversions.hpp"
 #include "mav_planner/library_io.hpp"
 #include "mav_runtime/component.hpp"
 #include "mav_runtime/paths.hpp"
@@ -155,14 +156,7 @@ class ViewerComponent final : public runtime::Component {
     depth_ = runtime::make_subscriber<msg::DepthMapPubSubType>(
         p, ctx_.topic(runtime::Stream::kDepthMap), q,
         [this](const msg::DepthMap& m, const runtime::ReceiveInfo&) { view_->on_depth(m, now()); },
-        [](const msg::DepthMap& m) -> std::optional<std::string> {
-          const std::size_t n = static_cast<std::size_t>(m.width()) * m.height();
-          if (n == 0 || m.inv_depth_per_m().size() != n) {
-            return "depth map of " + std::to_string(m.inv_depth_per_m().size()) + " values for " +
-                   std::to_string(m.width()) + " x " + std::to_string(m.height());
-          }
-          return std::nullopt;
-        });
+        [](const msg::DepthMap& m) { return msgconv::check_depth_pixels(m); });
     vo_pose_ = runtime::make_subscriber<msg::VoPosePubSubType>(
         p, ctx_.topic(runtime::Stream::kVoPose), q,
         [this](const msg::VoPose& m, const runtime::ReceiveInfo&) { view_->on_vo_pose(m, now()); });

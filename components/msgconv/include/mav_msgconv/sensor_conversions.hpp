@@ -19,12 +19,13 @@ std::int64_t stamp_ns(const builtin_interfaces::msg::Time& stamp);
 
 /// An image or a reason it could not be converted.
 struct ImageResult {
-  cv::Mat image;       ///< CV_8UC1 for camera images, CV_32FC1 for 32FC1 depth
+  cv::Mat image;       ///< CV_8UC1 for camera images, CV_32FC1 metres for 32FC1 and 16UC1 depth
   std::string error;   ///< empty on success
   bool ok() const { return error.empty(); }
 };
 
-/// mono8 (copied), rgb8 / bgr8 (to gray) or 32FC1 (copied) into a dense matrix.
+/// mono8 (copied), rgb8 / bgr8 (to gray), 32FC1 (copied) or 16UC1 millimetre depth (to metres,
+/// NaN where 0) into a dense matrix.
 ImageResult to_gray_or_float(const sensor_msgs::msg::Image& msg);
 /// JPEG / PNG CompressedImage decoded to 8-bit gray.
 ImageResult decode_to_gray(const sensor_msgs::msg::CompressedImage& msg);

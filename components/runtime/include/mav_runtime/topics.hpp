@@ -21,7 +21,7 @@ enum class Stream {
   kCollision,          // mav/CollisionEvent from the simulator
   kIntervention,       // mav/InterventionEvent: the simulator's safety pilot took over
   kStepAck,            // mav/StepAck, lockstep: "finished with step t" (sim only)
-  kTrueDepth,          // sensor_msgs/Image 32FC1, ground-truth depth of each front frame (sim only)
+  kTrueDepth,          // sensor_msgs/Image 16UC1 (mm, 0 = none), ground-truth depth of each front frame (sim only)
   kVoPose,             // mav/VoPose with tracking status
   kVoPoseStamped,      // geometry_msgs/PoseStamped, the same pose for ROS 2 viewers
   kDepthMap,           // mav/DepthMap, inverse depth and variance
