@@ -1,5 +1,7 @@
 #include "topic_recorder.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
@@ -72,6 +74,7 @@ struct TopicRecorder::Impl {
     wo.compression = options.compression;
     writer = std::make_unique<mcap::Writer>(wo);
     max_queued_bytes = static_cast<std::size_t>(options.max_queue_mib * 1024.0 * 1024.0);
+    wake_bytes = std::min<std::size_t>(kWakeBytes, max_queued_bytes / 4);
   }
 
   void subscribe(const std::string& topic, const std::string& type_name) {
@@ -116,7 +119,9 @@ struct TopicRecorder::Impl {
           bytes.assign(cdr.begin(), cdr.end());
           queue.push_back({channel, sequences[channel]++, std::move(bytes), info});
           ++counts[topic];
-          queue_cv.notify_one();
+          // The writer thread wakes on its period, not per sample: ~1800 samples a second, each
+          // waking it, cost a third of the recorder's CPU in futex and context switches.
+          if (queued_bytes >= wake_bytes) queue_cv.notify_one();
         });
   }
 
@@ -125,8 +130,11 @@ struct TopicRecorder::Impl {
     for (;;) {
       {
         std::unique_lock<std::mutex> lock(queue_mutex);
-        queue_cv.wait(lock, [&] { return stop.stop_requested() || !queue.empty(); });
-        if (queue.empty() && stop.stop_requested()) return;
+        queue_cv.wait_for(lock, kDrainPeriod, [&] { return stop.stop_requested() || queued_bytes >= wake_bytes; });
+        if (queue.empty()) {
+          if (stop.stop_requested()) return;
+          continue;
+        }
         batch.swap(queue);
         queued_bytes = 0;
       }
@@ -157,6 +165,11 @@ struct TopicRecorder::Impl {
   std::deque<Pending> queue;
   BufferPool pool;  // under queue_mutex
   std::size_t queued_bytes = 0, max_queued_bytes = 0;
+  // The writer thread drains the queue every kDrainPeriod, or at once when wake_bytes are queued
+  // (a burst: a few depth maps), so a 20 ms batch is written per wake-up.
+  static constexpr std::chrono::milliseconds kDrainPeriod{20};
+  static constexpr std::size_t kWakeBytes = 4u << 20;
+  std::size_t wake_bytes = kWakeBytes;
   std::uint64_t file_bytes_written = 0;  // the writer thread's
   std::map<std::uint16_t, std::uint32_t> sequences;
   std::map<std::string, std::uint64_t> counts;
