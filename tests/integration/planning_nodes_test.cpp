@@ -8,6 +8,7 @@
 //  - a wall across the whole view: no safe trajectory, a stop at the vehicle, DEGRADED;
 //  - on SIGTERM the mapper writes mean.bt near.bt far.bt (--save).
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -22,6 +23,7 @@
 #include "mav_planningPubSubTypes.h"
 #include "mav_runtime/pubsub.hpp"
 #include "mav_runtime/topics.hpp"
+#include "mav_simPubSubTypes.h"
 #include "mav_statePubSubTypes.h"
 #include "mav_systemPubSubTypes.h"
 #include "process.hpp"
@@ -256,4 +258,115 @@ TEST(PlanningNodes, MapPlanAroundATrunkRefuseBadInputStopAtAWall) {
     EXPECT_TRUE(tree.readBinary(path)) << path;
     EXPECT_GT(tree.getNumLeafNodes(), 0u) << path;
   }
+}
+
+// Fig. 9's oracle: the mapper (--mode oracle) maps the simulator's true depth as the sensors
+// publish it (REP 118 16UC1 millimetres, 0 = no measurement) at the true attitude. A trunk 3 m
+// ahead must appear in all three maps; a 32FC1-only check once refused every such image and the
+// oracle flew blind into the pilot's hands.
+TEST(PlanningNodes, OracleMapsTheSimulatorsMillimetreTrueDepth) {
+  const std::string dir = ::testing::TempDir() + "/planning_oracle_" + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string src = std::getenv("MAV_SOURCE_DIR") ? std::getenv("MAV_SOURCE_DIR") : ".";
+  const int domain = test::test_domain_id();
+  test::TestParticipant test_participant("planning_oracle_test");
+  runtime::Participant& participant = test_participant.participant();
+  Observed seen;
+  auto heartbeat_sub = runtime::make_subscriber<msg::HeartbeatPubSubType>(
+      participant, runtime::topic_name("mav1", runtime::Stream::kHeartbeat), "status",
+      [&](const msg::Heartbeat& hb, const runtime::ReceiveInfo&) {
+        std::lock_guard<std::mutex> lock(seen.mutex);
+        seen.state[hb.component_name()] = hb.state();
+        for (const auto& c : hb.counters()) seen.counters[hb.component_name()][c.name()] = c.value();
+      });
+  auto obstacles_sub = runtime::make_subscriber<msg::ObstacleMapPubSubType>(
+      participant, runtime::topic_name("mav1", runtime::Stream::kObstacleMap), "bulk",
+      [&](const msg::ObstacleMap& m, const runtime::ReceiveInfo&) {
+        std::lock_guard<std::mutex> lock(seen.mutex);
+        seen.obstacle_counts = m.counts();
+      });
+  auto state_pub = runtime::make_publisher<msg::VehicleStatePubSubType>(
+      participant, runtime::topic_name("mav1", runtime::Stream::kState), "state_history");
+  auto truth_pub = runtime::make_publisher<msg::GroundTruthPubSubType>(
+      participant, runtime::topic_name("mav1", runtime::Stream::kGroundTruth), "truth");
+  auto depth_pub = runtime::make_publisher<sensor_msgs::msg::ImagePubSubType>(
+      participant, runtime::topic_name("mav1", runtime::Stream::kTrueDepth), "bulk");
+  auto info_pub = runtime::make_publisher<sensor_msgs::msg::CameraInfoPubSubType>(
+      participant, runtime::topic_name("mav1", runtime::Stream::kFrontCameraInfo), "latched");
+  sensor_msgs::msg::CameraInfo info;
+  info.header().frame_id("cam_front");
+  info.width(kWidth);
+  info.height(kHeight);
+  info.distortion_model("plumb_bob");
+  info.d(std::vector<double>(5, 0.0));
+  info.k({kF, 0, kCx, 0, kF, kCy, 0, 0, 1});
+  info.r({1, 0, 0, 0, 1, 0, 0, 0, 1});
+  info.p({kF, 0, kCx, 0, 0, kF, kCy, 0, 0, 0, 1, 0});
+  info_pub.publish(info);
+
+  test::ChildProcess mapper(test::bin_dir() + "/mav_mapper --mode oracle --config " + src +
+                                "/config/mapper/mapper.yaml --heartbeat-period 0.2 --domain " + std::to_string(domain),
+                            dir + "/mapper.log");
+  std::jthread vehicle([&](std::stop_token stop) {  // the estimator's state and the simulator's truth: level, heading +x
+    std::uint32_t seq = 0;
+    while (!stop.stop_requested()) {
+      const std::int64_t t = now_ns();
+      msg::VehicleState s;
+      s.vehicle_id("mav1");
+      s.header().t_ns(t);
+      s.header().seq(seq);
+      s.pos_w_m({0.0, 0.0, 1.5});
+      s.valid(true);
+      state_pub.publish(s);
+      msg::GroundTruth g;
+      g.vehicle_id("mav1");
+      g.header().t_ns(t);
+      g.header().seq(seq++);
+      g.pos_w_m({0.0, 0.0, 1.5});
+      g.quat_w_b({0.0, 0.0, 0.0, 1.0});
+      truth_pub.publish(g);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  });
+  const auto wait_for = [&](const std::function<bool()>& ok) {
+    return test::wait_until(
+        [&] {
+          std::lock_guard<std::mutex> lock(seen.mutex);
+          return ok();
+        },
+        std::chrono::seconds(20));
+  };
+  ASSERT_TRUE(wait_for([&] { return seen.state.count("mapper") > 0; })) << test::slurp(dir + "/mapper.log");
+  info_pub.publish(info);
+  std::jthread camera([&](std::stop_token stop) {  // a trunk 3 m ahead (pixels 70..90), sky elsewhere
+    while (!stop.stop_requested()) {
+      const std::int64_t t = now_ns() - 20'000'000;
+      sensor_msgs::msg::Image m;
+      m.header().stamp().sec(static_cast<std::int32_t>(t / 1'000'000'000));
+      m.header().stamp().nanosec(static_cast<std::uint32_t>(t % 1'000'000'000));
+      m.header().frame_id("cam_front");
+      m.encoding("16UC1");
+      m.width(kWidth);
+      m.height(kHeight);
+      m.step(2 * kWidth);
+      std::vector<std::uint16_t> mm(static_cast<std::size_t>(kWidth) * kHeight, 0);
+      for (int v = 0; v < kHeight; ++v)
+        for (int u = 70; u <= 90; ++u) mm[static_cast<std::size_t>(v) * kWidth + u] = 3000;
+      m.data().resize(mm.size() * 2);
+      std::memcpy(m.data().data(), mm.data(), m.data().size());
+      depth_pub.publish(m);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  });
+  EXPECT_TRUE(wait_for([&] {
+    return seen.obstacle_counts[0] > 0 && seen.obstacle_counts[1] > 0 && seen.obstacle_counts[2] > 0 &&
+           seen.counters["mapper"]["depth.integrated"] >= 3;
+  })) << "obstacles " << seen.obstacle_counts[0] << "\n"
+      << test::slurp(dir + "/mapper.log");
+  camera.request_stop();
+  camera.join();
+  vehicle.request_stop();
+  vehicle.join();
+  EXPECT_EQ(mapper.stop(), 0) << test::slurp(dir + "/mapper.log");
 }

@@ -165,7 +165,8 @@ class MapperComponent final : public runtime::Component {
           [this](const sensor_msgs::msg::Image& m, const runtime::ReceiveInfo&) { on_true_depth(m); },
           [](const sensor_msgs::msg::Image& m) -> std::optional<std::string> {
             if (auto e = runtime::check_image(m)) return e;
-            if (m.encoding() != "32FC1") return "true depth encoding '" + m.encoding() + "', expected 32FC1";
+            if (m.encoding() != "16UC1" && m.encoding() != "32FC1")
+              return "true depth encoding '" + m.encoding() + "', expected 16UC1 (mm) or 32FC1 (m)";
             return std::nullopt;
           });
     }
