@@ -30,6 +30,8 @@ mav_add_test(bag_test SOURCES integration/bag_test.cpp
              DEPS mav_runtime mav_mcap mav_test_support nlohmann_json::nlohmann_json LABELS integration TIMEOUT 180)
 mav_add_test(link_outage_flight_test SOURCES integration/link_outage_flight_test.cpp
              DEPS mav_test_support nlohmann_json::nlohmann_json LABELS e2e TIMEOUT 180)
+mav_add_test(secured_flight_test SOURCES integration/secured_flight_test.cpp
+             DEPS mav_test_support nlohmann_json::nlohmann_json LABELS e2e TIMEOUT 180)
 mav_add_test(garbage_flight_test SOURCES integration/garbage_flight_test.cpp
              DEPS mav_test_support nlohmann_json::nlohmann_json LABELS e2e TIMEOUT 180)
 mav_add_test(fault_flight_test SOURCES integration/fault_flight_test.cpp
@@ -46,7 +48,7 @@ mav_add_test(security_test SOURCES integration/security_test.cpp
 # Flights that run several processes in (simulated) real time and count best-effort streams: run
 # them alone, so a parallel test's load cannot make a loaded 2-core machine drop their samples.
 set_tests_properties(sim_lockstep_test vehicle_flight_test vertical_slice_test direct_vo_node_test mission_flight_test
-                     link_outage_flight_test fault_flight_test garbage_flight_test bag_test
+                     link_outage_flight_test fault_flight_test garbage_flight_test secured_flight_test bag_test
                      PROPERTIES RUN_SERIAL TRUE)
 
 # Fuzz harnesses (issue 9): libFuzzer binaries with -DMAV_FUZZ=ON (clang), corpus replays otherwise.

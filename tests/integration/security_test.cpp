@@ -110,11 +110,11 @@ TEST_F(Security, TheBaseStationsTrajectoriesReachTheVehicle) {
   EXPECT_EQ(sub.received(), 5u);
 }
 
-TEST_F(Security, TheVehiclesSignedImagesReachTheBaseStationOverShm) {
+TEST_F(Security, TheVehiclesEncryptedImagesReachTheBaseStationOverShm) {
   Node vehicle("vehicle", "vehicle", dir(), runtime::Transport::kShm);
   Node base("base_station", "base_station", dir(), runtime::Transport::kShm);
   const std::string topic = runtime::topic_name("mav1", Stream::kFrontImage);
-  ASSERT_EQ(security::protection_for(topic).data, security::Protection::kSign);
+  ASSERT_EQ(security::protection_for(topic).data, security::Protection::kEncrypt);
   std::atomic<std::uint64_t> bytes{0};
   auto sub = runtime::make_subscriber<sensor_msgs::msg::ImagePubSubType>(
       *base.participant, topic, "state",

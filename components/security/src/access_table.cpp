@@ -72,6 +72,10 @@ const std::vector<HostAccess>& host_access_table() {
            kStepAck,                 // lockstep coordinator
            kClock, "rt/*/sim/ground_truth",  // sensor models on this host
        }},
+      {"observer",
+       "tools that only listen: mav fly's flight watch, mav record and mav topic on an operator's machine",
+       {},  // publishes nothing: it cannot command, spoof a sensor or fake a heartbeat
+       {"rt/*"}},
   };
   return table;
 }
@@ -110,14 +114,18 @@ Protection parse_protection(std::string_view text) {
 
 const std::vector<TopicProtectionRule>& topic_protection_rules() {
   using P = Protection;
-  // Bulk streams first: signed, not encrypted, because AES-GCM over 300 kB frames at 20-30 Hz
-  // costs CPU the vehicle needs for flying, and video/depth of a forest is not secret; what
-  // matters is that nobody can feed the VO forged frames. rt/*/sim/depth must precede rt/*/sim/*.
+  // Bulk streams are encrypted too. They were signed only (GMAC, data and metadata SIGN: video
+  // and depth of a forest are not secret, what matters is that nobody can feed the VO forged
+  // frames), but Fast DDS 2.9 fails to decode signed payloads of reliable and asynchronous
+  // writers ("Error decoding encoded payload", session 9: camera_info never arrived, 1 JPEG in
+  // 5, no obstacle map reached the planner, a secured flight hovered blind), while the same
+  // writers encrypted (AES-GCM, which authenticates as well) deliver everything. The cost of
+  // encrypting them is measured in docs/results.md. rt/*/sim/depth must precede rt/*/sim/*.
   static const std::vector<TopicProtectionRule> rules = {
-      {"rt/*/camera/*", P::kSign, P::kSign, "camera images, video and its shards: authenticated"},
-      {"rt/*/vo/depth", P::kSign, P::kSign, "depth maps: authenticated"},
-      {"rt/*/map/*", P::kSign, P::kSign, "occupancy and obstacle maps: authenticated"},
-      {"rt/*/sim/depth", P::kSign, P::kSign, "simulated ground-truth depth images: authenticated"},
+      {"rt/*/camera/*", P::kEncrypt, P::kEncrypt, "camera images, video and its shards"},
+      {"rt/*/vo/depth", P::kEncrypt, P::kEncrypt, "depth maps"},
+      {"rt/*/map/*", P::kEncrypt, P::kEncrypt, "occupancy and obstacle maps"},
+      {"rt/*/sim/depth", P::kEncrypt, P::kEncrypt, "simulated ground-truth depth images"},
       {"rt/*/control/*", P::kEncrypt, P::kEncrypt, "attitude commands and wind estimate"},
       {"rt/*/plan/*", P::kEncrypt, P::kEncrypt, "trajectories and planned paths"},
       {"rt/*/state", P::kEncrypt, P::kEncrypt, "vehicle state"},

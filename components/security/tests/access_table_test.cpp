@@ -32,6 +32,7 @@ TEST(AccessTable, StateAndTruthComeFromTheirOwners) {
   EXPECT_FALSE(may_publish("vehicle", "rt/mav1/sim/ground_truth"));
   // Every host's components acknowledge lockstep steps and send heartbeats.
   for (const auto& row : host_access_table()) {
+    if (row.publish.empty()) continue;  // the observer: listens only
     EXPECT_TRUE(may_publish(row.host, "rt/mav1/status")) << row.host;
     EXPECT_TRUE(may_publish(row.host, "rt/mav1/sim/step_done")) << row.host;
   }
@@ -40,23 +41,35 @@ TEST(AccessTable, StateAndTruthComeFromTheirOwners) {
   EXPECT_TRUE(may_subscribe("base_station", "rt/mav1/camera/front/image_raw/compressed_fec"));
 }
 
+// The observer (mav fly's watch, mav record on an operator's machine) reads every stream, the
+// encrypted commands included, and may publish nothing at all.
+TEST(AccessTable, TheObserverListensToEverythingAndPublishesNothing) {
+  for (const char* t : {"rt/mav1/plan/trajectory", "rt/mav1/control/attitude", "rt/mav1/state", "rt/clock",
+                        "rt/mav1/camera/front/image_raw", "rt/mav1/status", "rt/mav1/sim/ground_truth"}) {
+    EXPECT_TRUE(may_subscribe("observer", t)) << t;
+    EXPECT_FALSE(may_publish("observer", t)) << t;
+  }
+}
+
 TEST(AccessTable, PatternsMatchAsFnmatchWithoutPathname) {
   EXPECT_TRUE(topic_matches("rt/*/camera/*", "rt/mav1/camera/front/image_raw/compressed_fec"));
   EXPECT_TRUE(topic_matches("*", "bench/x/ping"));
   EXPECT_FALSE(topic_matches("rt/*/state", "rt/mav1/state_x"));
-  EXPECT_EQ(known_host_names(), "vehicle|base_station|sim");
+  EXPECT_EQ(known_host_names(), "vehicle|base_station|sim|observer");
 }
 
-TEST(AccessTable, BulkStreamsSignedCommandsAndStateEncrypted) {
-  EXPECT_EQ(protection_for("rt/mav1/camera/front/image_raw").data, Protection::kSign);
-  EXPECT_EQ(protection_for("rt/mav1/vo/depth").data, Protection::kSign);
-  EXPECT_EQ(protection_for("rt/mav1/map/octomap").data, Protection::kSign);
-  EXPECT_EQ(protection_for("rt/mav1/sim/depth").data, Protection::kSign);  // before rt/*/sim/*
-  for (const char* t : {"rt/mav1/plan/trajectory", "rt/mav1/control/attitude", "rt/mav1/state", "rt/mav1/odom",
-                        "rt/mav1/sim/step_done", "rt/clock", "rt/mav1/status"}) {
+// Every stream is encrypted (AES-GCM: confidential and authenticated). The bulk streams were
+// only signed until a secured flight showed Fast DDS 2.9 failing to decode signed payloads of
+// reliable and asynchronous writers (camera_info, the JPEG video, the obstacle map).
+TEST(AccessTable, EveryStreamEncrypted) {
+  for (const char* t : {"rt/mav1/camera/front/image_raw", "rt/mav1/camera/front/camera_info", "rt/mav1/vo/depth",
+                        "rt/mav1/map/octomap", "rt/mav1/sim/depth", "rt/mav1/plan/trajectory",
+                        "rt/mav1/control/attitude", "rt/mav1/state", "rt/mav1/odom", "rt/mav1/sim/step_done", "rt/clock",
+                        "rt/mav1/status"}) {
     EXPECT_EQ(protection_for(t).data, Protection::kEncrypt) << t;
     EXPECT_EQ(protection_for(t).metadata, Protection::kEncrypt) << t;
   }
+  EXPECT_EQ(protection_for("rt/mav1/sim/depth").topic_expression, "rt/*/sim/depth");  // before rt/*/sim/*
   EXPECT_EQ(protection_for("rt/mav1/imu").topic_expression, "*");
   EXPECT_EQ(topic_protection_rules().back().topic_expression, "*");
   EXPECT_EQ(topic_protection_rules().back().data, Protection::kEncrypt);
@@ -115,7 +128,7 @@ TEST(Options, DefaultsAreValid) {
   SecurityInitOptions o;
   o.out_dir = "/tmp/x";
   EXPECT_EQ(validation_error(o), "");
-  EXPECT_EQ(o.hosts, (std::vector<std::string>{"vehicle", "base_station", "sim"}));
+  EXPECT_EQ(o.hosts, (std::vector<std::string>{"vehicle", "base_station", "sim", "observer"}));
   EXPECT_EQ(o.validity_days, 365);
   EXPECT_EQ(o.domain_max, 230);
 }
@@ -130,7 +143,7 @@ TEST(Options, BadValuesNameTheKeyAndTheAllowedValues) {
   };
   EXPECT_NE(with([](auto& c) { c.out_dir.clear(); }).find("key 'out_dir'"), std::string::npos);
   const std::string host = with([](auto& c) { c.hosts = {"vehicle", "drone"}; });
-  EXPECT_NE(host.find("key 'hosts': expected hosts among vehicle|base_station|sim, got 'drone'"), std::string::npos)
+  EXPECT_NE(host.find("key 'hosts': expected hosts among vehicle|base_station|sim|observer, got 'drone'"), std::string::npos)
       << host;
   EXPECT_NE(with([](auto& c) { c.hosts = {"sim", "sim"}; }).find("'sim' twice"), std::string::npos);
   EXPECT_NE(with([](auto& c) { c.domain_max = 231; }).find("key 'domain_max'"), std::string::npos);

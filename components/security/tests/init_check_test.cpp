@@ -65,8 +65,8 @@ class SecurityDir : public ::testing::Test {
 
 TEST_F(SecurityDir, InitWritesEveryFileAndEveryHostPasses) {
   const SecurityInitResult r = init_security(options(dir_));
-  EXPECT_EQ(r.files.size(), 3u * 4u + 4u);
-  for (const std::string host : {"vehicle", "base_station", "sim"}) {
+  EXPECT_EQ(r.files.size(), 4u * 4u + 4u);  // four hosts (the observer too) and the shared documents
+  for (const std::string host : {"vehicle", "base_station", "sim", "observer"}) {
     const HostSecurityFiles f = security_files(dir_, host);
     for (const auto& p : {f.identity_ca, f.permissions_ca, f.governance_xml, f.governance, f.certificate,
                           f.private_key, f.permissions_xml, f.permissions}) {
@@ -188,6 +188,6 @@ TEST_F(SecurityDir, AReadableKeyAMissingFileAndABadHostAreRefused) {
   fs::remove(f.permissions);
   EXPECT_NE(check("vehicle").find(f.permissions.string() + ": missing"), std::string::npos) << check("vehicle");
   EXPECT_NE(check("../vehicle").find("got '../vehicle'"), std::string::npos);
-  EXPECT_NE(check("").find("one of vehicle|base_station|sim"), std::string::npos);
+  EXPECT_NE(check("").find("one of vehicle|base_station|sim|observer"), std::string::npos);
   EXPECT_NE(check_security_dir(dir_ / "nowhere", "vehicle").value_or("").find("not a directory"), std::string::npos);
 }

@@ -109,6 +109,7 @@ FlightFiles write_flight_files(const MissionSpec& m, const std::string& src, con
   YAML::Node deploy = load(src + "/deploy/all_in_one.yaml");
   deploy["domain"] = domain_id;
   if (!transport.transport.empty()) deploy["transport"] = transport.transport;
+  if (!transport.security_dir.empty()) deploy["security"] = std::filesystem::absolute(transport.security_dir).string();
   if (!transport.link.empty()) {
     // The emulated radio link between the vehicle side and the base station (issue: lossy link).
     deploy["transport"] = "lossy-udp";

@@ -24,6 +24,8 @@ struct FlightTransport {
   /// The simulator in lockstep with every flight component (mav_runtime/lockstep.hpp): the same
   /// seed gives the same flight on any machine.
   bool lockstep = false;
+  /// DDS Security directory for every host (the deploy file's `security:`); "" = off.
+  std::string security_dir;
 };
 
 /// Components a flight adds to the shipped deploy file.

@@ -118,8 +118,15 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   MissionFlightOutcome outcome;
   outcome.out_dir = req.out.empty() ? "/tmp/mav_flight_" + std::to_string(::getpid()) : req.out;
   const std::string& out = outcome.out_dir;
+  if (!req.security_dir.empty() && (req.record || req.view)) {
+    // Both run as components of a flight host, whose signed permissions cover that host's own
+    // streams only; the observer identity that may read everything is the watch's.
+    throw std::invalid_argument(std::string("--security with ") + (req.record ? "--record" : "--view") +
+                                ": the recorder and the viewer would run under a host's permissions, which do not "
+                                "grant them every topic; record with `mav record --security DIR` (the observer) instead");
+  }
   const FlightFiles files =
-      write_flight_files(m, src, out, domain, {req.transport, req.qos_file, req.link, req.lockstep},
+      write_flight_files(m, src, out, domain, {req.transport, req.qos_file, req.link, req.lockstep, req.security_dir},
                          {req.record, req.view});
 
   const launch::DeployPaths paths{src, runtime::executable_dir()};
@@ -159,7 +166,11 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
   if (!req.transport.empty()) dds.transport = req.transport;  // the harness talks the flight's way
   if (!req.link.empty()) dds.transport = "lossy-udp";          // (from no host: never emulated itself)
   dds.qos_file = req.qos_file;
-  ToolParticipant tool(dds, "fly mission");
+  // The injected garbage comes from a participant without credentials: on a secured flight it
+  // must reach no one (issue 9), so only the watch gets the observer identity.
+  DdsFlags watch_dds = dds;
+  watch_dds.security_dir = req.security_dir;
+  ToolParticipant tool(watch_dds, "fly mission");
   FlightWatch watch(*tool.participant, deploy.vehicle, {}, process_names);
   // Its own participant: what it sends reaches the harness's watch like any other reader.
   std::unique_ptr<ToolParticipant> garbage_participant;
@@ -258,6 +269,8 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
                            {"wind", m.wind},
                            {"timing", req.lockstep ? "lockstep" : "realtime"},
                            {"recording", req.record ? nlohmann::json(out + "/flight.mcap") : nlohmann::json(nullptr)},
+                           {"security", req.security_dir.empty() ? nlohmann::json(nullptr)
+                                                                 : nlohmann::json(std::filesystem::absolute(req.security_dir).string())},
                            {"end", end_reason},
                            {"distance_m", p.distance_m},
                            {"autonomous_distance_m", p.autonomous_m},
@@ -468,6 +481,10 @@ void add_fly_mission_options(CLI::App& fly) {
                  "rate_mbps=10,burst=3 (every host on lossy-udp)");
   fly.add_option("--qos", r.qos_file, "Fast DDS XML profiles (default config/qos/profiles.xml)")
       ->check(CLI::ExistingFile);
+  fly.add_option("--security", r.security_dir,
+                 "DDS Security directory (mav security init --out DIR): every host authenticates, signs and "
+                 "encrypts; the flight is watched with the directory's observer identity")
+      ->check(CLI::ExistingDirectory);
   fly.add_option_function<std::string>(
          "--garbage",
          [flags](const std::string& spec) {

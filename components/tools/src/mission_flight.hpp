@@ -29,6 +29,9 @@ struct MissionFlightRequest {
   bool lockstep = false;               ///< the simulator waits for every component at every step
   bool record = false;                 ///< every topic into <out>/flight.mcap (the recorder component)
   bool view = false;                   ///< the live viewer on the base station; its page's URL is printed
+  /// DDS Security directory (`mav security init`, with an "observer" identity for the watch):
+  /// every host's components authenticate, sign and encrypt; "" = off.
+  std::string security_dir;
   /// Bad samples onto every topic from start_sim_s on (garbage_injector.hpp); empty: none.
   std::optional<GarbageOptions> garbage;
   /// Faults sent through the launcher at their simulated times (realtime flights only: a

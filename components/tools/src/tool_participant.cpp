@@ -16,6 +16,8 @@ void add_dds_flags(CLI::App& command, DdsFlags& flags) {
       ->check(CLI::IsMember(runtime::transport_names()))->capture_default_str();
   command.add_option("--qos", flags.qos_file, "Fast DDS XML profiles (default config/qos/profiles.xml)");
   command.add_option("--participant-profile", flags.participant_profile, "participant profile")->capture_default_str();
+  command.add_option("--security", flags.security_dir,
+                     "DDS Security directory (mav security init): join a secured system as its listen-only 'observer'");
 }
 
 ToolParticipant::ToolParticipant(const DdsFlags& flags, const std::string& what) {
@@ -25,6 +27,10 @@ ToolParticipant::ToolParticipant(const DdsFlags& flags, const std::string& what)
   o.qos_file = flags.qos_file;
   o.participant_profile = flags.participant_profile;
   o.name = "mav " + what;
+  if (!flags.security_dir.empty()) {
+    o.security_dir = flags.security_dir;
+    o.host = "observer";
+  }
   participant = std::make_unique<runtime::Participant>(o, log, counters);
 }
 

@@ -16,9 +16,12 @@ struct DdsFlags {
   std::string transport = "shm";
   std::string qos_file;
   std::string participant_profile = "wired";
+  /// DDS Security directory (`mav security init`): the tool authenticates as its "observer"
+  /// identity, which may subscribe every topic and publish none. "" = security off.
+  std::string security_dir;
 };
 
-/// Adds --domain, --transport, --qos and --participant-profile to a subcommand.
+/// Adds --domain, --transport, --qos, --participant-profile and --security to a subcommand.
 void add_dds_flags(CLI::App& command, DdsFlags& flags);
 
 /// A participant for a command-line tool, named "mav <what>" in discovery.

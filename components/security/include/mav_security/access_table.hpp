@@ -41,11 +41,11 @@ struct TopicProtectionRule {
   std::string_view why;
 };
 
-/// Every host: sim, vehicle, base_station.
+/// Every host: vehicle, base_station, sim, and observer (listens to everything, publishes nothing).
 const std::vector<HostAccess>& host_access_table();
 /// The host's row, or nullptr for a host the table does not know.
 const HostAccess* find_host_access(std::string_view host);
-/// "base_station|sim|vehicle" (table order), for messages.
+/// "vehicle|base_station|sim|observer" (table order), for messages.
 std::string known_host_names();
 
 /// In document order: bulk streams (images, depth, maps) SIGN, commands and state ENCRYPT,

@@ -12,7 +12,7 @@ struct SecurityInitOptions {
   /// Directory the credentials are written to (created if missing). Required.
   std::string out_dir;
   /// Hosts to create an identity and permissions for; each a row of host_access_table().
-  std::vector<std::string> hosts = {"vehicle", "base_station", "sim"};
+  std::vector<std::string> hosts = {"vehicle", "base_station", "sim", "observer"};
   /// DDS domain ids the governance and permissions apply to, [0, 230] (Fast DDS's port formula).
   int domain_min = 0;
   int domain_max = 230;
