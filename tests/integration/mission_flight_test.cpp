@@ -48,6 +48,8 @@ TEST(MissionFlight, ThirtyMetresThroughTheLowDensityForestInLockstepTwice) {
   EXPECT_LE(j["interventions"].get<int>(), 1) << r.out;
   // Toward the goal, not just anywhere: at least half the distance flown brought it nearer.
   EXPECT_GE(j["goal_progress_m"].get<double>(), 15.0) << r.out;
+  // Flown by the flight software, not drifted in a failsafe hover (take-off waits for a plan).
+  EXPECT_LT(j["autonomous_without_plan_m"].get<double>(), 5.0) << r.out;
   EXPECT_TRUE(j["all_components_clean"].get<bool>()) << r.out;
   for (const char* c : {"sim", "sensors", "state_estimator", "controller", "direct_vo", "mapper", "planner"})
     EXPECT_TRUE(j["components"].contains(c)) << c << " sent no heartbeat\n" << r.out;

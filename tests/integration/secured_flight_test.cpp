@@ -39,6 +39,7 @@ TEST(SecuredFlight, EveryStageWorksEncryptedAndTheObserverWatches) {
   EXPECT_EQ(j["contacts"].get<int>(), 0) << r.out;
   EXPECT_TRUE(j["security"].is_string()) << r.out;
   EXPECT_GT(j["goal_progress_m"].get<double>(), 12.0) << r.out;
+  EXPECT_LT(j["autonomous_without_plan_m"].get<double>(), 3.0) << r.out;  // not drifting in a failsafe hover
   // Each stage did its work: the estimator published states (it waits for the down camera's
   // camera_info), the VO depth maps (front camera_info + video), the mapper integrated them,
   // the planner planned on its maps and the controller flew its trajectories.

@@ -51,6 +51,7 @@ struct FlightWatch::State {
   mutable std::mutex mutex;
   std::int64_t t_ns = -1, start_t_ns = -1;
   bool have_pos = false;
+  bool flying_plan = false;  // the latest attitude command flies a trajectory
   Result r;
   evaluation::SimWallMap sim_wall{10.0};
   // Simulated time against this process's wall clock at reception: the real-time factor even
@@ -119,7 +120,10 @@ FlightWatch::FlightWatch(runtime::Participant& participant, const std::string& v
         if (s.have_pos) {
           const double step = (xy - s.r.last_xy).norm();
           s.r.progress.distance_m += step;
-          if (!g.pilot_in_control()) s.r.progress.autonomous_m += step;
+          if (!g.pilot_in_control()) {
+            s.r.progress.autonomous_m += step;
+            if (!s.flying_plan) s.r.progress.without_plan_m += step;
+          }
         }
         if (s.r.path.empty() || (xy - s.r.path.back()).norm() >= 0.25) s.r.path.push_back(xy);
         const auto& q = g.quat_w_b();  // (x, y, z, w)
@@ -254,7 +258,11 @@ FlightWatch::FlightWatch(runtime::Participant& participant, const std::string& v
       });
   subs_->command = runtime::make_subscriber<msg::AttitudeCommandPubSubType>(
       participant, topic(runtime::Stream::kAttitudeCommand), "sensor_record",
-      [stage](const msg::AttitudeCommand& m, const runtime::ReceiveInfo& info) {
+      [stage, &s, vehicle](const msg::AttitudeCommand& m, const runtime::ReceiveInfo& info) {
+        if (m.vehicle_id() == vehicle) {
+          std::lock_guard<std::mutex> lock(s.mutex);
+          s.flying_plan = m.trajectory_perception_t_ns() > 0;
+        }
         if (m.trajectory_perception_t_ns() > 0) stage(PipelineStage::kCommand, m.trajectory_perception_t_ns(), info);
       });
 }

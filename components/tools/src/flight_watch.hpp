@@ -55,6 +55,9 @@ struct EstimateDrift {
 /// A consistent copy of the flight's figures so far.
 struct FlightProgress {
   double distance_m = 0.0, autonomous_m = 0.0, sim_s = 0.0;
+  /// Of autonomous_m, what was flown while the controller flew no plan (no command yet, or its
+  /// failsafe hover: trajectory_perception_t_ns 0) — wind drift, not the flight software flying.
+  double without_plan_m = 0.0;
   std::size_t interventions = 0, contacts = 0;
   bool have_truth = false;
 };

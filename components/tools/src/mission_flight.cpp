@@ -274,6 +274,7 @@ MissionFlightOutcome fly_mission(const MissionFlightRequest& req) {
                            {"end", end_reason},
                            {"distance_m", p.distance_m},
                            {"autonomous_distance_m", p.autonomous_m},
+                           {"autonomous_without_plan_m", p.without_plan_m},
                            {"start_xy_m", {r.first_xy.x(), r.first_xy.y()}},
                            {"end_xy_m", {r.last_xy.x(), r.last_xy.y()}},
                            {"goal_progress_m", (m.goal_w_m - r.first_xy).norm() - (m.goal_w_m - r.last_xy).norm()},
@@ -427,6 +428,11 @@ void print_flight_summary(const nlohmann::ordered_json& j, const std::string& ou
               num("autonomous_distance_m"), j.value("interventions", std::size_t{0}), num("distance_per_intervention_m"),
               j.value("distance_per_intervention_is_lower_bound", false) ? " (at least)" : "",
               j.value("contacts", std::size_t{0}));
+  if (num("autonomous_without_plan_m") > 0.2 * num("autonomous_distance_m") && num("autonomous_distance_m") > 1.0) {
+    std::printf("warning: %.1f m of it with no plan flown (the controller's failsafe hover, drifting in the wind): "
+                "the flight software did not fly that part\n",
+                num("autonomous_without_plan_m"));
+  }
   if (j.contains("pipeline")) {
     const auto& p = j["pipeline"];
     std::printf("pipeline: real-time factor %.3f, %zu camera frames, %.2f %% dropped by the VO\n",
