@@ -86,37 +86,70 @@ struct Observed {
   std::size_t octomaps = 0, octomap_bytes = 0;
 };
 
-}  // namespace
-
-TEST(PlanningNodes, MapPlanAroundATrunkRefuseBadInputStopAtAWall) {
-  const std::string dir = ::testing::TempDir() + "/planning_nodes_" + std::to_string(::getpid());
+/// A fresh folder for the test's logs and files.
+std::string fresh_dir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "/" + name + "_" + std::to_string(::getpid());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  const std::string src = std::getenv("MAV_SOURCE_DIR") ? std::getenv("MAV_SOURCE_DIR") : ".";
-  const int domain = test::test_domain_id();
-  test::TestParticipant test_participant("planning_nodes_test");
-  runtime::Participant& participant = test_participant.participant();
-  Observed seen;
-  auto heartbeat_sub = runtime::make_subscriber<msg::HeartbeatPubSubType>(
+  return dir;
+}
+
+std::string source_dir() { return std::getenv("MAV_SOURCE_DIR") ? std::getenv("MAV_SOURCE_DIR") : "."; }
+
+/// Every component's heartbeat (state, detail, counters) and the obstacle map's counts, into `seen`.
+struct Observation {
+  runtime::Subscriber<msg::HeartbeatPubSubType> heartbeats;
+  runtime::Subscriber<msg::ObstacleMapPubSubType> obstacles;
+};
+Observation observe(runtime::Participant& participant, Observed& seen) {
+  Observation o;
+  o.heartbeats = runtime::make_subscriber<msg::HeartbeatPubSubType>(
       participant, runtime::topic_name("mav1", runtime::Stream::kHeartbeat), "status",
-      [&](const msg::Heartbeat& hb, const runtime::ReceiveInfo&) {
+      [&seen](const msg::Heartbeat& hb, const runtime::ReceiveInfo&) {
         std::lock_guard<std::mutex> lock(seen.mutex);
         seen.state[hb.component_name()] = hb.state();
         seen.detail[hb.component_name()] = hb.detail();
         for (const auto& c : hb.counters()) seen.counters[hb.component_name()][c.name()] = c.value();
       });
+  o.obstacles = runtime::make_subscriber<msg::ObstacleMapPubSubType>(
+      participant, runtime::topic_name("mav1", runtime::Stream::kObstacleMap), "bulk",
+      [&seen](const msg::ObstacleMap& m, const runtime::ReceiveInfo&) {
+        std::lock_guard<std::mutex> lock(seen.mutex);
+        seen.obstacle_counts = m.counts();
+      });
+  return o;
+}
+
+/// The front camera as both tests' depth maps assume it: kWidth x kHeight, f = kF, no distortion.
+sensor_msgs::msg::CameraInfo front_camera_info() {
+  sensor_msgs::msg::CameraInfo info;
+  info.header().frame_id("cam_front");
+  info.width(kWidth);
+  info.height(kHeight);
+  info.distortion_model("plumb_bob");
+  info.d(std::vector<double>(5, 0.0));
+  info.k({kF, 0, kCx, 0, kF, kCy, 0, 0, 1});
+  info.r({1, 0, 0, 0, 1, 0, 0, 0, 1});
+  info.p({kF, 0, kCx, 0, 0, kF, kCy, 0, 0, 0, 1, 0});
+  return info;
+}
+
+}  // namespace
+
+TEST(PlanningNodes, MapPlanAroundATrunkRefuseBadInputStopAtAWall) {
+  const std::string dir = fresh_dir("planning_nodes");
+  const std::string src = source_dir();
+  const int domain = test::test_domain_id();
+  test::TestParticipant test_participant("planning_nodes_test");
+  runtime::Participant& participant = test_participant.participant();
+  Observed seen;
+  const Observation observation = observe(participant, seen);
   auto trajectory_sub = runtime::make_subscriber<msg::TrajectoryPubSubType>(
       participant, runtime::topic_name("mav1", runtime::Stream::kTrajectory), "command",
       [&](const msg::Trajectory& t, const runtime::ReceiveInfo&) {
         std::lock_guard<std::mutex> lock(seen.mutex);
         seen.trajectory = t;
         ++seen.trajectories;
-      });
-  auto obstacles_sub = runtime::make_subscriber<msg::ObstacleMapPubSubType>(
-      participant, runtime::topic_name("mav1", runtime::Stream::kObstacleMap), "bulk",
-      [&](const msg::ObstacleMap& m, const runtime::ReceiveInfo&) {
-        std::lock_guard<std::mutex> lock(seen.mutex);
-        seen.obstacle_counts = m.counts();
       });
   auto octomap_sub = runtime::make_subscriber<msg::OccupancyMapPubSubType>(
       participant, runtime::topic_name("mav1", runtime::Stream::kOccupancyMap), "bulk",
@@ -131,15 +164,7 @@ TEST(PlanningNodes, MapPlanAroundATrunkRefuseBadInputStopAtAWall) {
       participant, runtime::topic_name("mav1", runtime::Stream::kDepthMap), "bulk");
   auto info_pub = runtime::make_publisher<sensor_msgs::msg::CameraInfoPubSubType>(
       participant, runtime::topic_name("mav1", runtime::Stream::kFrontCameraInfo), "latched");
-  sensor_msgs::msg::CameraInfo info;
-  info.header().frame_id("cam_front");
-  info.width(kWidth);
-  info.height(kHeight);
-  info.distortion_model("plumb_bob");
-  info.d(std::vector<double>(5, 0.0));
-  info.k({kF, 0, kCx, 0, kF, kCy, 0, 0, 1});
-  info.r({1, 0, 0, 0, 1, 0, 0, 0, 1});
-  info.p({kF, 0, kCx, 0, 0, kF, kCy, 0, 0, 0, 1, 0});
+  const sensor_msgs::msg::CameraInfo info = front_camera_info();
   info_pub.publish(info);
 
   const std::string common = " --heartbeat-period 0.2 --domain " + std::to_string(domain);
@@ -265,27 +290,13 @@ TEST(PlanningNodes, MapPlanAroundATrunkRefuseBadInputStopAtAWall) {
 // ahead must appear in all three maps; a 32FC1-only check once refused every such image and the
 // oracle flew blind into the pilot's hands.
 TEST(PlanningNodes, OracleMapsTheSimulatorsMillimetreTrueDepth) {
-  const std::string dir = ::testing::TempDir() + "/planning_oracle_" + std::to_string(::getpid());
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  const std::string src = std::getenv("MAV_SOURCE_DIR") ? std::getenv("MAV_SOURCE_DIR") : ".";
+  const std::string dir = fresh_dir("planning_oracle");
+  const std::string src = source_dir();
   const int domain = test::test_domain_id();
   test::TestParticipant test_participant("planning_oracle_test");
   runtime::Participant& participant = test_participant.participant();
   Observed seen;
-  auto heartbeat_sub = runtime::make_subscriber<msg::HeartbeatPubSubType>(
-      participant, runtime::topic_name("mav1", runtime::Stream::kHeartbeat), "status",
-      [&](const msg::Heartbeat& hb, const runtime::ReceiveInfo&) {
-        std::lock_guard<std::mutex> lock(seen.mutex);
-        seen.state[hb.component_name()] = hb.state();
-        for (const auto& c : hb.counters()) seen.counters[hb.component_name()][c.name()] = c.value();
-      });
-  auto obstacles_sub = runtime::make_subscriber<msg::ObstacleMapPubSubType>(
-      participant, runtime::topic_name("mav1", runtime::Stream::kObstacleMap), "bulk",
-      [&](const msg::ObstacleMap& m, const runtime::ReceiveInfo&) {
-        std::lock_guard<std::mutex> lock(seen.mutex);
-        seen.obstacle_counts = m.counts();
-      });
+  const Observation observation = observe(participant, seen);
   auto state_pub = runtime::make_publisher<msg::VehicleStatePubSubType>(
       participant, runtime::topic_name("mav1", runtime::Stream::kState), "state_history");
   auto truth_pub = runtime::make_publisher<msg::GroundTruthPubSubType>(
@@ -294,15 +305,7 @@ TEST(PlanningNodes, OracleMapsTheSimulatorsMillimetreTrueDepth) {
       participant, runtime::topic_name("mav1", runtime::Stream::kTrueDepth), "bulk");
   auto info_pub = runtime::make_publisher<sensor_msgs::msg::CameraInfoPubSubType>(
       participant, runtime::topic_name("mav1", runtime::Stream::kFrontCameraInfo), "latched");
-  sensor_msgs::msg::CameraInfo info;
-  info.header().frame_id("cam_front");
-  info.width(kWidth);
-  info.height(kHeight);
-  info.distortion_model("plumb_bob");
-  info.d(std::vector<double>(5, 0.0));
-  info.k({kF, 0, kCx, 0, kF, kCy, 0, 0, 1});
-  info.r({1, 0, 0, 0, 1, 0, 0, 0, 1});
-  info.p({kF, 0, kCx, 0, 0, kF, kCy, 0, 0, 0, 1, 0});
+  const sensor_msgs::msg::CameraInfo info = front_camera_info();
   info_pub.publish(info);
 
   test::ChildProcess mapper(test::bin_dir() + "/mav_mapper --mode oracle --config " + src +
@@ -341,18 +344,18 @@ TEST(PlanningNodes, OracleMapsTheSimulatorsMillimetreTrueDepth) {
   info_pub.publish(info);
   std::jthread camera([&](std::stop_token stop) {  // a trunk 3 m ahead (pixels 70..90), sky elsewhere
     while (!stop.stop_requested()) {
-      const std::int64_t t = now_ns() - 20'000'000;
+      const std::int64_t t_ns = now_ns() - 20'000'000;
+      std::vector<std::uint16_t> mm(static_cast<std::size_t>(kWidth) * kHeight, 0);
+      for (int v = 0; v < kHeight; ++v)
+        for (int u = 70; u <= 90; ++u) mm[static_cast<std::size_t>(v) * kWidth + u] = 3000;
       sensor_msgs::msg::Image m;
-      m.header().stamp().sec(static_cast<std::int32_t>(t / 1'000'000'000));
-      m.header().stamp().nanosec(static_cast<std::uint32_t>(t % 1'000'000'000));
+      m.header().stamp().sec(static_cast<std::int32_t>(t_ns / 1'000'000'000));
+      m.header().stamp().nanosec(static_cast<std::uint32_t>(t_ns % 1'000'000'000));
       m.header().frame_id("cam_front");
       m.encoding("16UC1");
       m.width(kWidth);
       m.height(kHeight);
       m.step(2 * kWidth);
-      std::vector<std::uint16_t> mm(static_cast<std::size_t>(kWidth) * kHeight, 0);
-      for (int v = 0; v < kHeight; ++v)
-        for (int u = 70; u <= 90; ++u) mm[static_cast<std::size_t>(v) * kWidth + u] = 3000;
       m.data().resize(mm.size() * 2);
       std::memcpy(m.data().data(), mm.data(), m.data().size());
       depth_pub.publish(m);

@@ -11,14 +11,14 @@ const std::vector<HostBlock>& host_blocks() {
       {"vehicle", 20, 20, LinkSide::kVehicle},
       {"base_station", 40, 20, LinkSide::kBaseStation},
       {"", 60, 20, LinkSide::kNone},
-      // A tool with a DDS Security identity (mav_security's listen-only "observer") is still a
-      // tool: the same block, never behind the emulated link.
-      {"observer", 60, 20, LinkSide::kNone},
   };
   return blocks;
 }
 
 const HostBlock& host_block(std::string_view host) {
+  // A tool with a DDS Security identity (mav_security's listen-only "observer") is still a tool:
+  // the tools' block, never behind the emulated link (and no host a deploy file may name).
+  if (host == "observer") host = "";
   for (const auto& b : host_blocks()) {
     if (b.name == host) return b;
   }

@@ -31,7 +31,7 @@ TEST(LinkHosts, BlocksAreDisjointAndNamed) {
   EXPECT_EQ(host_block("vehicle").first_participant_id, 20);
   EXPECT_EQ(host_block("base_station").first_participant_id, 40);
   EXPECT_EQ(host_block("").first_participant_id, 60);
-  // A tool with a security identity shares the tools' block (an alias, not a fifth block).
+  // A tool with a security identity is in the tools' block (an alias, not a fifth block).
   EXPECT_EQ(host_block("observer").first_participant_id, 60);
   EXPECT_EQ(host_block("observer").side, LinkSide::kNone);
   EXPECT_EQ(participant_id_span(), 80);
@@ -45,7 +45,7 @@ TEST(LinkHosts, BlocksAreDisjointAndNamed) {
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "host 'groundstation' has no participant-id block for lossy-udp; expected "
-                           "sim|vehicle|base_station|observer, or no host for a tool");
+                           "sim|vehicle|base_station, or no host for a tool");
   }
 }
 

@@ -86,6 +86,10 @@ FlightFiles write_flight_files(const MissionSpec& m, const std::string& src, con
 
   YAML::Node sensors = load(src + "/config/sensors/sim.yaml");
   sensors["world"] = f.world;
+  // The erasure-coded shards of the video are for the radio link (the VO takes them there); with
+  // every host on one machine nobody reads them, and they were a third of all samples (590 a
+  // second) in a recording of the flight.
+  if (transport.link.empty()) sensors["video_fec"] = false;
   f.sensors = save(sensors, out_dir + "/sensors.yaml", why);
 
   YAML::Node planner = load(src + "/config/planner/planner.yaml");
