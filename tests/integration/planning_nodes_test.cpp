@@ -134,16 +134,38 @@ sensor_msgs::msg::CameraInfo front_camera_info() {
   return info;
 }
 
-}  // namespace
+builtin_interfaces::msg::Time stamp_of(std::int64_t t_ns) {
+  builtin_interfaces::msg::Time t;
+  t.sec(static_cast<std::int32_t>(t_ns / 1'000'000'000));
+  t.nanosec(static_cast<std::uint32_t>(t_ns % 1'000'000'000));
+  return t;
+}
 
-TEST(PlanningNodes, MapPlanAroundATrunkRefuseBadInputStopAtAWall) {
-  const std::string dir = fresh_dir("planning_nodes");
+/// The test's own participant on its own domain, watching heartbeats and obstacle maps.
+class PlanningNodes : public ::testing::Test {
+ protected:
+  const std::string dir = fresh_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
   const std::string src = source_dir();
   const int domain = test::test_domain_id();
-  test::TestParticipant test_participant("planning_nodes_test");
+  test::TestParticipant test_participant{"planning_nodes_test"};
   runtime::Participant& participant = test_participant.participant();
   Observed seen;
   const Observation observation = observe(participant, seen);
+
+  /// Waits up to 20 s for `ok` to hold, evaluated under the observation's lock.
+  bool wait_for(const std::function<bool()>& ok) {
+    return test::wait_until(
+        [&] {
+          std::lock_guard<std::mutex> lock(seen.mutex);
+          return ok();
+        },
+        std::chrono::seconds(20));
+  }
+};
+
+}  // namespace
+
+TEST_F(PlanningNodes, MapPlanAroundATrunkRefuseBadInputStopAtAWall) {
   auto trajectory_sub = runtime::make_subscriber<msg::TrajectoryPubSubType>(
       participant, runtime::topic_name("mav1", runtime::Stream::kTrajectory), "command",
       [&](const msg::Trajectory& t, const runtime::ReceiveInfo&) {
@@ -187,14 +209,6 @@ TEST(PlanningNodes, MapPlanAroundATrunkRefuseBadInputStopAtAWall) {
     }
   });
   const auto logs = [&] { return test::slurp(dir + "/mapper.log") + "\n" + test::slurp(dir + "/planner.log"); };
-  const auto wait_for = [&](const std::function<bool()>& ok) {
-    return test::wait_until(
-        [&] {
-          std::lock_guard<std::mutex> lock(seen.mutex);
-          return ok();
-        },
-        std::chrono::seconds(20));
-  };
   const auto counter = [&](const std::string& component, const std::string& name) -> std::uint64_t {
     const auto c = seen.counters.find(component);
     if (c == seen.counters.end()) return 0;
@@ -289,14 +303,7 @@ TEST(PlanningNodes, MapPlanAroundATrunkRefuseBadInputStopAtAWall) {
 // publish it (REP 118 16UC1 millimetres, 0 = no measurement) at the true attitude. A trunk 3 m
 // ahead must appear in all three maps; a 32FC1-only check once refused every such image and the
 // oracle flew blind into the pilot's hands.
-TEST(PlanningNodes, OracleMapsTheSimulatorsMillimetreTrueDepth) {
-  const std::string dir = fresh_dir("planning_oracle");
-  const std::string src = source_dir();
-  const int domain = test::test_domain_id();
-  test::TestParticipant test_participant("planning_oracle_test");
-  runtime::Participant& participant = test_participant.participant();
-  Observed seen;
-  const Observation observation = observe(participant, seen);
+TEST_F(PlanningNodes, OracleMapsTheSimulatorsMillimetreTrueDepth) {
   auto state_pub = runtime::make_publisher<msg::VehicleStatePubSubType>(
       participant, runtime::topic_name("mav1", runtime::Stream::kState), "state_history");
   auto truth_pub = runtime::make_publisher<msg::GroundTruthPubSubType>(
@@ -332,14 +339,6 @@ TEST(PlanningNodes, OracleMapsTheSimulatorsMillimetreTrueDepth) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   });
-  const auto wait_for = [&](const std::function<bool()>& ok) {
-    return test::wait_until(
-        [&] {
-          std::lock_guard<std::mutex> lock(seen.mutex);
-          return ok();
-        },
-        std::chrono::seconds(20));
-  };
   ASSERT_TRUE(wait_for([&] { return seen.state.count("mapper") > 0; })) << test::slurp(dir + "/mapper.log");
   info_pub.publish(info);
   std::jthread camera([&](std::stop_token stop) {  // a trunk 3 m ahead (pixels 70..90), sky elsewhere
@@ -349,8 +348,7 @@ TEST(PlanningNodes, OracleMapsTheSimulatorsMillimetreTrueDepth) {
       for (int v = 0; v < kHeight; ++v)
         for (int u = 70; u <= 90; ++u) mm[static_cast<std::size_t>(v) * kWidth + u] = 3000;
       sensor_msgs::msg::Image m;
-      m.header().stamp().sec(static_cast<std::int32_t>(t_ns / 1'000'000'000));
-      m.header().stamp().nanosec(static_cast<std::uint32_t>(t_ns % 1'000'000'000));
+      m.header().stamp(stamp_of(t_ns));
       m.header().frame_id("cam_front");
       m.encoding("16UC1");
       m.width(kWidth);
