@@ -17,10 +17,6 @@ cv::Mat depth_jet(const msg::DepthMap& m, const sensors::DepthColormapOptions& c
   return inverse_depth_to_jet(std::span<const float>(inv, dense.inv_depth_per_m.total()), m.width(), m.height(), colours);
 }
 
-}  // namespace
-
-namespace {
-
 using foxglove::Pose;
 
 std::int64_t stamp_ns(const builtin_interfaces::msg::Time& t) {
