@@ -42,5 +42,31 @@ TEST(Crc32, MatchesBitwiseReferenceAndIsIncremental) {
   }
 }
 
+// Lengths around the folding's 64- and 16-byte steps, at every alignment, and splits that leave
+// either side shorter than a step: the carry-less-multiply path (inputs of 64 bytes or more on
+// an x86-64 with PCLMULQDQ) must give the bitwise reference's value for each.
+TEST(Crc32, EveryLengthAndAlignmentMatchesTheReference) {
+  std::mt19937 rng(11);
+  std::vector<std::uint8_t> buf(4200);
+  for (auto& b : buf) b = static_cast<std::uint8_t>(rng());
+  for (std::size_t offset = 0; offset < 16; ++offset) {
+    for (std::size_t n = 0; n <= 300; ++n) {
+      ASSERT_EQ(crc32(buf.data() + offset, n), reference_crc32(buf.data() + offset, n)) << "offset " << offset << " n " << n;
+    }
+    for (std::size_t n : {1023u, 1024u, 1025u, 4096u, 4183u}) {
+      ASSERT_EQ(crc32(buf.data() + offset, n), reference_crc32(buf.data() + offset, n)) << "offset " << offset << " n " << n;
+    }
+  }
+  for (std::size_t split : {3u, 63u, 64u, 65u, 130u, 4000u}) {
+    Crc32 c;
+    c.update(buf.data(), split);
+    c.update(buf.data() + split, buf.size() - split);
+    EXPECT_EQ(c.value(), reference_crc32(buf.data(), buf.size())) << "split=" << split;
+  }
+  std::vector<std::uint8_t> zeros(1000, 0), ones(1000, 0xFF);
+  EXPECT_EQ(crc32(zeros), reference_crc32(zeros.data(), zeros.size()));
+  EXPECT_EQ(crc32(ones), reference_crc32(ones.data(), ones.size()));
+}
+
 }  // namespace
 }  // namespace mav::mcap
