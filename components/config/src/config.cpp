@@ -37,7 +37,9 @@ void check_unique_keys(const YAML::Node& root, const std::string& file) {
       throw ConfigError(file, "", "at most " + std::to_string(kMaxNodes) + " nodes once aliases are expanded",
                         "more (aliases of aliases, or one inside its own anchor)");
     }
-    auto [node, path] = todo.back();
+    // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
+    const YAML::Node node = todo.back().first;
+    const std::string path = todo.back().second;
     todo.pop_back();
     const auto join = [&path](const std::string& k) { return path.empty() ? k : path + "." + k; };
     if (node.IsMap()) {

@@ -112,37 +112,44 @@ Protection parse_protection(std::string_view text) {
   throw std::invalid_argument("protection kind must be NONE|SIGN|ENCRYPT, got '" + std::string(text) + "'");
 }
 
-const std::vector<TopicProtectionRule>& topic_protection_rules() {
+std::vector<TopicProtectionRule> topic_protection_rules(Protection simulation_topics) {
   using P = Protection;
+  const P sim = simulation_topics;
   // Bulk streams are encrypted too. They were signed only (GMAC, data and metadata SIGN: video
   // and depth of a forest are not secret, what matters is that nobody can feed the VO forged
   // frames), but Fast DDS 2.9 fails to decode signed payloads of reliable and asynchronous
   // writers ("Error decoding encoded payload", session 9: camera_info never arrived, 1 JPEG in
   // 5, no obstacle map reached the planner, a secured flight hovered blind), while the same
   // writers encrypted (AES-GCM, which authenticates as well) deliver everything. The cost of
-  // encrypting them is measured in docs/results.md. rt/*/sim/depth must precede rt/*/sim/*.
-  static const std::vector<TopicProtectionRule> rules = {
+  // encrypting them is measured in docs/results.md.
+  //
+  // The simulator's streams exist only on a test rig; by default they are access-controlled but
+  // not protected per message: the 200 Hz clock and ground truth reach most processes, and
+  // per-message crypto on them was a large part of a secured simulated mission's cost, which
+  // a real vehicle would not pay (`mav security init --simulation-topics ENCRYPT` protects them
+  // too). rt/*/sim/depth must precede rt/*/sim/* (the first matching rule applies).
+  return {
       {"rt/*/camera/*", P::kEncrypt, P::kEncrypt, "camera images, video and its shards"},
       {"rt/*/vo/depth", P::kEncrypt, P::kEncrypt, "depth maps"},
       {"rt/*/map/*", P::kEncrypt, P::kEncrypt, "occupancy and obstacle maps"},
-      {"rt/*/sim/depth", P::kEncrypt, P::kEncrypt, "simulated ground-truth depth images"},
+      {"rt/*/sim/depth", sim, sim, "simulated ground-truth depth images (simulation only)"},
       {"rt/*/control/*", P::kEncrypt, P::kEncrypt, "attitude commands and wind estimate"},
       {"rt/*/plan/*", P::kEncrypt, P::kEncrypt, "trajectories and planned paths"},
       {"rt/*/state", P::kEncrypt, P::kEncrypt, "vehicle state"},
       {"rt/*/odom", P::kEncrypt, P::kEncrypt, "odometry"},
-      {"rt/*/sim/*", P::kEncrypt, P::kEncrypt, "simulator truth, events and lockstep acknowledgements"},
-      {"rt/clock", P::kEncrypt, P::kEncrypt, "simulated clock (lockstep ticks)"},
+      {"rt/*/sim/*", sim, sim, "simulator truth, events and lockstep acknowledgements (simulation only)"},
+      {"rt/clock", sim, sim, "simulated clock, lockstep ticks (simulation only)"},
       {"rt/*/status", P::kEncrypt, P::kEncrypt, "heartbeats"},
       {"*", P::kEncrypt, P::kEncrypt, "everything else (IMU, range, VO pose, tools): confidential by default"},
   };
-  return rules;
 }
 
-const TopicProtectionRule& protection_for(std::string_view topic) {
-  for (const auto& rule : topic_protection_rules()) {
+TopicProtectionRule protection_for(std::string_view topic, Protection simulation_topics) {
+  const std::vector<TopicProtectionRule> rules = topic_protection_rules(simulation_topics);
+  for (const auto& rule : rules) {
     if (topic_matches(rule.topic_expression, topic)) return rule;
   }
-  return topic_protection_rules().back();
+  return rules.back();
 }
 
 bool topic_matches(std::string_view pattern, std::string_view topic) {

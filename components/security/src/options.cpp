@@ -57,6 +57,9 @@ void SecurityInitOptions::validate() const {
   if (!contains(allowed_rtps_protections(), rtps_protection)) {
     throw ConfigError(kOwner, "rtps_protection", join(allowed_rtps_protections()), "'" + rtps_protection + "'");
   }
+  if (!contains(allowed_rtps_protections(), simulation_topics)) {
+    throw ConfigError(kOwner, "simulation_topics", join(allowed_rtps_protections()), "'" + simulation_topics + "'");
+  }
   if (not_before_unix_s.has_value() != not_after_unix_s.has_value()) {
     throw ConfigError(kOwner, not_before_unix_s ? "not_after_unix_s" : "not_before_unix_s",
                       "both validity overrides or neither", "only one of them");

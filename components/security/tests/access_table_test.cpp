@@ -58,21 +58,34 @@ TEST(AccessTable, PatternsMatchAsFnmatchWithoutPathname) {
   EXPECT_EQ(known_host_names(), "vehicle|base_station|sim|observer");
 }
 
-// Every stream is encrypted (AES-GCM: confidential and authenticated). The bulk streams were
-// only signed until a secured flight showed Fast DDS 2.9 failing to decode signed payloads of
-// reliable and asynchronous writers (camera_info, the JPEG video, the obstacle map).
-TEST(AccessTable, EveryStreamEncrypted) {
-  for (const char* t : {"rt/mav1/camera/front/image_raw", "rt/mav1/camera/front/camera_info", "rt/mav1/vo/depth",
-                        "rt/mav1/map/octomap", "rt/mav1/sim/depth", "rt/mav1/plan/trajectory",
-                        "rt/mav1/control/attitude", "rt/mav1/state", "rt/mav1/odom", "rt/mav1/sim/step_done", "rt/clock",
-                        "rt/mav1/status"}) {
-    EXPECT_EQ(protection_for(t).data, Protection::kEncrypt) << t;
-    EXPECT_EQ(protection_for(t).metadata, Protection::kEncrypt) << t;
+// Every flight stream is encrypted (AES-GCM: confidential and authenticated). The bulk streams
+// were only signed until a secured flight showed Fast DDS 2.9 failing to decode signed payloads
+// of reliable and asynchronous writers (camera_info, the JPEG video, the obstacle map).
+TEST(AccessTable, EveryFlightStreamEncrypted) {
+  for (Protection sim : {Protection::kNone, Protection::kSign, Protection::kEncrypt}) {
+    for (const char* t : {"rt/mav1/camera/front/image_raw", "rt/mav1/camera/front/camera_info", "rt/mav1/vo/depth",
+                          "rt/mav1/map/octomap", "rt/mav1/plan/trajectory", "rt/mav1/control/attitude",
+                          "rt/mav1/state", "rt/mav1/odom", "rt/mav1/status", "rt/mav1/imu", "rt/mav1/range"}) {
+      EXPECT_EQ(protection_for(t, sim).data, Protection::kEncrypt) << t;
+      EXPECT_EQ(protection_for(t, sim).metadata, Protection::kEncrypt) << t;
+    }
   }
   EXPECT_EQ(protection_for("rt/mav1/sim/depth").topic_expression, "rt/*/sim/depth");  // before rt/*/sim/*
   EXPECT_EQ(protection_for("rt/mav1/imu").topic_expression, "*");
   EXPECT_EQ(topic_protection_rules().back().topic_expression, "*");
   EXPECT_EQ(topic_protection_rules().back().data, Protection::kEncrypt);
+}
+
+// The simulator's own streams get the protection asked for, NONE by default.
+TEST(AccessTable, SimulationStreamsTakeTheirOwnProtection) {
+  for (const char* t : {"rt/clock", "rt/mav1/sim/ground_truth", "rt/mav1/sim/depth", "rt/mav1/sim/step_done",
+                        "rt/mav1/sim/interventions", "rt/mav1/sim/collisions"}) {
+    EXPECT_EQ(protection_for(t).data, Protection::kNone) << t;
+    EXPECT_EQ(protection_for(t).metadata, Protection::kNone) << t;
+    EXPECT_EQ(protection_for(t, Protection::kEncrypt).data, Protection::kEncrypt) << t;
+    EXPECT_EQ(protection_for(t, Protection::kEncrypt).metadata, Protection::kEncrypt) << t;
+    EXPECT_EQ(protection_for(t, Protection::kSign).data, Protection::kSign) << t;
+  }
 }
 
 TEST(Documents, GovernanceHasTheSchemaOrderAndEveryRule) {
@@ -92,6 +105,21 @@ TEST(Documents, GovernanceHasTheSchemaOrderAndEveryRule) {
     const auto next = xml.find("<topic_expression>" + std::string(rule.topic_expression) + "</topic_expression>", at);
     ASSERT_NE(next, std::string::npos) << rule.topic_expression;
     at = next;
+  }
+}
+
+TEST(Documents, GovernanceWritesTheSimulationStreamsProtection) {
+  const DocumentScope scope{0, 230, 0, 86400};
+  for (Protection sim : {Protection::kNone, Protection::kEncrypt}) {
+    const std::string xml = governance_xml(scope, Protection::kNone, sim);
+    const auto clock = xml.find("<topic_expression>rt/clock</topic_expression>");
+    ASSERT_NE(clock, std::string::npos);
+    const auto data = xml.find("<data_protection_kind>", clock);
+    ASSERT_NE(data, std::string::npos);
+    EXPECT_EQ(xml.substr(data + 22, to_string(sim).size() + 1), std::string(to_string(sim)) + "<") << to_string(sim);
+    const auto state = xml.find("<topic_expression>rt/*/state</topic_expression>");
+    ASSERT_NE(state, std::string::npos);
+    EXPECT_EQ(xml.substr(xml.find("<data_protection_kind>", state) + 22, 8), "ENCRYPT<");
   }
 }
 
@@ -152,6 +180,7 @@ TEST(Options, BadValuesNameTheKeyAndTheAllowedValues) {
   EXPECT_NE(with([](auto& c) { c.key_type = "rsa"; }).find("expected prime256v1"), std::string::npos);
   EXPECT_NE(with([](auto& c) { c.rtps_protection = "sign"; }).find("NONE|SIGN|ENCRYPT, got 'sign'"),
             std::string::npos);
+  EXPECT_NE(with([](auto& c) { c.simulation_topics = "open"; }).find("key 'simulation_topics'"), std::string::npos);
   EXPECT_NE(with([](auto& c) { c.not_before_unix_s = 5; }).find("both validity overrides"), std::string::npos);
   EXPECT_NE(with([](auto& c) { c.not_before_unix_s = 5, c.not_after_unix_s = 5; }).find("key 'not_after_unix_s'"),
             std::string::npos);

@@ -48,11 +48,14 @@ const HostAccess* find_host_access(std::string_view host);
 /// "vehicle|base_station|sim|observer" (table order), for messages.
 std::string known_host_names();
 
-/// In document order: bulk streams (images, depth, maps) SIGN, commands and state ENCRYPT,
-/// and a catch-all "*" (ENCRYPT) last, so a topic added later is confidential until classified.
-const std::vector<TopicProtectionRule>& topic_protection_rules();
+/// In document order: every flight stream ENCRYPT (data and metadata), the simulator's own
+/// streams (rt/clock, rt/*/sim/*: the clock, ground truth, true depth, lockstep acknowledgements,
+/// pilot events, which no real vehicle has) with `simulation_topics`, and a catch-all "*"
+/// (ENCRYPT) last, so a topic added later is confidential until classified. Access control
+/// applies to every rule: only authenticated hosts with the grant read or write any topic.
+std::vector<TopicProtectionRule> topic_protection_rules(Protection simulation_topics = Protection::kNone);
 /// The rule that applies to `topic` (the catch-all when nothing else matches).
-const TopicProtectionRule& protection_for(std::string_view topic);
+TopicProtectionRule protection_for(std::string_view topic, Protection simulation_topics = Protection::kNone);
 
 /// fnmatch(3) without FNM_PATHNAME, as the builtin access-control plugin matches topic names.
 bool topic_matches(std::string_view pattern, std::string_view topic);

@@ -26,6 +26,10 @@ struct SecurityInitOptions {
   /// rules already protect every topic's data and metadata, and a per-message MAC on top costs
   /// latency on every datagram (measured with `mav bench dds --security`).
   std::string rtps_protection = "NONE";
+  /// Per-message protection of the simulator's own streams (rt/clock, rt/*/sim/*): NONE|SIGN|
+  /// ENCRYPT. NONE by default: they exist only on a test rig, stay access-controlled, and
+  /// encrypting the 200 Hz clock and ground truth to every process is a cost no real vehicle has.
+  std::string simulation_topics = "NONE";
   /// Replace files of an existing set (false: refuse, so a deployed fleet's keys are not lost).
   bool overwrite = false;
   /// Validity window override in seconds since the epoch (UTC), both or neither: for tests
