@@ -8,6 +8,7 @@ mav_add_library(mav_mapper_core
     src/hypothesis.cpp
     src/mapper_options.cpp
     src/depth_frame.cpp
+    src/true_depth.cpp
     src/scratch_grid.cpp
     src/octree_ops.cpp
     src/multi_hypothesis_map.cpp
@@ -25,6 +26,6 @@ target_include_directories(mav_mapper PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/node)
 if(MAV_BUILD_TESTS)
   mav_add_test(mapper_map_test SOURCES tests/map_test.cpp tests/test_frames.cpp
                DEPS mav_mapper_core LABELS unit TIMEOUT 60)
-  mav_add_test(mapper_io_test SOURCES tests/io_test.cpp tests/test_frames.cpp
+  mav_add_test(mapper_io_test SOURCES tests/io_test.cpp tests/true_depth_test.cpp tests/test_frames.cpp
                DEPS mav_mapper_core LABELS unit TIMEOUT 60)
 endif()

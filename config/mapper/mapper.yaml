@@ -3,6 +3,7 @@
 # `--mode reactive` (memory false) and `--mode oracle` (input truth, pixel_stride 4) override
 # these for the Fig. 9 baselines; `--save DIR` writes mean.bt near.bt far.bt when stopping.
 input: vo                      # vo: the direct VO's depth at the vehicle's state | truth: the simulator's (oracle)
+truth_relative_depth_sigma: 0.05  # truth input: near map at z/(1+s), far at z/(1-s) — the VO's typical margin around a perfect mean (0 = maps coincide)
 T_body_cam: {xyz_m: [0.08, 0.0, 0.02]}   # front camera mount (config/sensors/sim.yaml), optical axes forward
 max_depth_age_s: 2.0           # a depth map this much older than the newest state is stale: dropped
 pose_tolerance_s: 0.1          # pose lookup at the keyframe's stamp may be this far outside the history

@@ -29,8 +29,10 @@ std::string scalar_text(const YAML::Node& n) {
 void check_unique_keys(const YAML::Node& root, const std::string& file) {
   std::vector<std::pair<YAML::Node, std::string>> todo{{root, ""}};
   // Aliases are shared, not copied: a file of aliases to aliases ("billion laughs") or to an
-  // enclosing node would expand without end. No real config comes near this many nodes.
-  constexpr std::size_t kMaxNodes = 1'000'000;
+  // enclosing node would expand without end. No real config comes near this many nodes (the
+  // largest, deploy/all_in_one.yaml, has ~130); at a million, every such file cost the fuzzer
+  // ~1 s under ASan, which is what held fuzz_options to 63 inputs a second.
+  constexpr std::size_t kMaxNodes = 100'000;
   std::size_t visited = 0;
   while (!todo.empty()) {
     if (++visited > kMaxNodes) {

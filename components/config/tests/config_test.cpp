@@ -128,4 +128,12 @@ TEST(Config, AliasExpansionIsBounded) {
     yaml += "]\n";
   }
   EXPECT_THROW(mav::config::Node::from_string(yaml, "laughs.yaml"), mav::config::ConfigError);
+  // Four levels (10^4 leaves, ~11 000 nodes expanded) is a large but legitimate file.
+  std::string small = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i <= 3; ++i) {
+    small += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) small += std::string(k ? ", " : "") + "*a" + std::to_string(i - 1);
+    small += "]\n";
+  }
+  EXPECT_NO_THROW(mav::config::Node::from_string(small, "many_aliases.yaml"));
 }

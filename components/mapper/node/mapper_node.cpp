@@ -29,6 +29,7 @@
 #include "mapper_node_options.hpp"
 #include "mav_geometry/pose_history.hpp"
 #include "mav_mapper/multi_hypothesis_map.hpp"
+#include "mav_mapper/true_depth.hpp"
 #include "mav_mappingPubSubTypes.h"
 #include "mav_msgconv/depth_map_conversions.hpp"
 #include "mav_msgconv/sensor_conversions.hpp"
@@ -261,21 +262,9 @@ class MapperComponent final : public runtime::Component {
       d.frame.cx_px = camera_k_[2];
       d.frame.cy_px = camera_k_[5];
     }
-    // True depth -> inverse depth with a negligible variance (0 would mean "no estimate"): the
-    // three hypotheses coincide, as they should for an oracle.
-    d.frame.inv_depth_per_m = cv::Mat(r.image.size(), CV_32FC1, cv::Scalar(0.0f));
-    d.frame.inv_depth_var = cv::Mat(r.image.size(), CV_32FC1, cv::Scalar(0.0f));
-    for (int v = 0; v < r.image.rows; ++v) {
-      const float* z = r.image.ptr<float>(v);
-      float* inv = d.frame.inv_depth_per_m.ptr<float>(v);
-      float* var = d.frame.inv_depth_var.ptr<float>(v);
-      for (int u = 0; u < r.image.cols; ++u) {
-        if (std::isfinite(z[u]) && z[u] > 0.0f) {
-          inv[u] = 1.0f / z[u];
-          var[u] = 1e-12f;
-        }
-      }
-    }
+    // True depth -> inverse depth, with the configured relative sigma for the near and far maps
+    // (0: the three hypotheses coincide).
+    set_inverse_depth_from_truth(r.image, options_.truth_relative_depth_sigma, d.frame);
     d.pose_t_ns = d.frame.t_ns;
     offer(std::move(d));
   }

@@ -17,11 +17,13 @@ Eigen::Isometry3d MapperNodeOptions::default_T_body_cam() {
 MapperNodeOptions MapperNodeOptions::from_config(const config::Node& node) {
   MapperNodeOptions o;
   if (node.is_null()) return o;
-  node.reject_unknown_keys({"mapper", "input", "T_body_cam", "max_depth_age_s", "pose_tolerance_s",
+  node.reject_unknown_keys({"mapper", "input", "truth_relative_depth_sigma", "T_body_cam", "max_depth_age_s", "pose_tolerance_s",
                             "obstacles_half_xy_m", "obstacles_half_z_m", "octomap_rate_hz", "crop_period_s",
                             "save_dir"});
   if (node.has("mapper")) o.mapper = MapperOptions::from_config(node.child("mapper"));
   o.input = node.get_enum("input", o.input, {"vo", "truth"});
+  o.truth_relative_depth_sigma =
+      node.get_double("truth_relative_depth_sigma", o.truth_relative_depth_sigma, {0.0, 0.5});
   if (node.has("T_body_cam")) o.T_body_cam = config::get_transform(node.child("T_body_cam"), o.T_body_cam);
   o.max_depth_age_s = node.get_double("max_depth_age_s", o.max_depth_age_s, {0.01, 60.0});
   o.pose_tolerance_s = node.get_double("pose_tolerance_s", o.pose_tolerance_s, {0.0, 5.0});

@@ -17,6 +17,11 @@ struct MapperNodeOptions {
   /// flight system); "truth": the simulator's true depth (sim/depth) at the true pose — the
   /// oracle baseline of the Fig. 9 comparison, an upper bound no real vehicle has.
   std::string input = "vo";
+  /// "truth" input only: the relative depth uncertainty the oracle's near and far maps are built
+  /// with (near z / (1 + s), far z / (1 - s); 0 = the three maps coincide). The VO's own sigma
+  /// puts the flight system's near map nearer than the truth; an oracle without it would plan
+  /// with less margin than the system it is the ceiling of (docs/results.md, issue 7).
+  double truth_relative_depth_sigma = 0.05;
   /// Front camera mount, p_body = T_body_cam p_cam (config/sensors/sim.yaml: 8 cm ahead, 2 cm up).
   Eigen::Isometry3d T_body_cam = default_T_body_cam();
   /// A depth map whose camera frame is older than the newest vehicle state by more than this is
@@ -38,7 +43,7 @@ struct MapperNodeOptions {
   std::string save_dir;
 
   static Eigen::Isometry3d default_T_body_cam();
-  /// Keys mapper, input, T_body_cam, max_depth_age_s, pose_tolerance_s, obstacles_half_xy_m,
+  /// Keys mapper, input, truth_relative_depth_sigma, T_body_cam, max_depth_age_s, pose_tolerance_s, obstacles_half_xy_m,
   /// obstacles_half_z_m, octomap_rate_hz, crop_period_s, save_dir; unknown keys refused.
   static MapperNodeOptions from_config(const config::Node& node);
 };

@@ -38,8 +38,12 @@ PlannerNodeOptions PlannerNodeOptions::from_config(const config::Node& node, con
 
 void PlannerNodeOptions::set_mode(const std::string& mode_name) {
   mode = mode_name;
-  // The comparison modes other than multi score the mean map alone (Fig. 9's baselines).
-  planner.hypotheses = mode == "multi" ? HypothesisUse::kMulti : HypothesisUse::kSingle;
+  // single and reactive score the mean map alone (Fig. 9's baselines). The oracle is the flight
+  // system with perfect depth: the three hypotheses, built by the mapper around the true depth
+  // (truth_relative_depth_sigma), scored as multi scores the VO's — so the comparison with multi
+  // isolates the depth, not the planner's rule (scoring its mean map alone, it had single's
+  // margin: 5 interventions in 1050 m against multi's 0, docs/results.md).
+  planner.hypotheses = mode == "multi" || mode == "oracle" ? HypothesisUse::kMulti : HypothesisUse::kSingle;
 }
 
 }  // namespace mav::planner
