@@ -9,6 +9,7 @@ mav_add_library(mav_planner_core
     src/library_plot.cpp
     src/collision_grid.cpp
     src/planner.cpp
+    src/takeoff_ramp.cpp
     src/synthetic_forest.cpp
     src/planner_bench.cpp
   DEPS mav_config mav_files Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs)
@@ -21,7 +22,7 @@ if(MAV_BUILD_TESTS)
   mav_add_test(planner_library_test SOURCES tests/library_test.cpp DEPS mav_planner_core LABELS unit TIMEOUT 60)
   mav_add_test(planner_library_io_test SOURCES tests/library_io_test.cpp DEPS mav_planner_core LABELS unit TIMEOUT 60)
   mav_add_test(planner_grid_test SOURCES tests/collision_grid_test.cpp DEPS mav_planner_core LABELS unit TIMEOUT 60)
-  mav_add_test(planner_plan_test SOURCES tests/planner_test.cpp DEPS mav_planner_core LABELS unit TIMEOUT 60)
+  mav_add_test(planner_plan_test SOURCES tests/planner_test.cpp tests/takeoff_ramp_test.cpp DEPS mav_planner_core LABELS unit TIMEOUT 60)
 endif()
 
 # build/bin/mav_planner_bench: grid build + scoring of the library on synthetic forests.

@@ -29,6 +29,7 @@ namespace mav::planner {
 namespace {
 
 std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
+double ns_to_seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
 
 /// An obstacle map as the planner keeps it: the three hypotheses' occupied voxel centres.
 struct MapInput {
@@ -266,9 +267,14 @@ class PlannerComponent final : public runtime::Component {
     const bool at_goal = (state->pos_w_m.head<2>() - options_.goal_w_m).norm() <= options_.goal_tolerance_m;
     bool safe = false;
     if (!at_goal) {
+      // The first seconds slowly: the VO's first depth maps are nearly empty (take-off ramp).
+      if (!first_plan_state_t_ns_) first_plan_state_t_ns_ = state->t_ns;
+      PlannerOptions scoring = options_.planner;
+      scoring.speed_mps = takeoff_speed_mps(options_.takeoff, options_.planner.speed_mps,
+                                            ns_to_seconds(state->t_ns - *first_plan_state_t_ns_));
       PlanResult r;
       try {
-        r = plan_from_points(library_, req, occupied, map.resolution_m, options_.planner);
+        r = plan_from_points(library_, req, occupied, map.resolution_m, scoring);
       } catch (const std::exception& e) {
         ++failed_;
         std::uint64_t suppressed = 0;
@@ -383,6 +389,7 @@ class PlannerComponent final : public runtime::Component {
   std::mutex planning_mutex_;                 // one plan at a time (map callback, replan timer)
   std::int64_t last_trajectory_t_ns_ = 0;
   int previous_index_ = -1;
+  std::optional<std::int64_t> first_plan_state_t_ns_;  // the take-off ramp's origin (state time)
   std::uint32_t seq_ = 0;
   bool planned_once_ = false, last_safe_ = true, at_goal_ = false;
   std::atomic<std::uint64_t>& plans_;

@@ -10,7 +10,7 @@ PlannerNodeOptions PlannerNodeOptions::from_config(const config::Node& node, con
   if (!node.is_null()) {
     node.reject_unknown_keys({"planner", "library", "mode", "goal_w_m", "goal_tolerance_m", "height_w_m",
                               "max_map_age_s", "state_timeout_s", "heading_from_velocity_above_mps",
-                              "replan_period_s", "max_map_travel_m", "max_last_map_age_s"});
+                              "replan_period_s", "max_map_travel_m", "max_last_map_age_s", "takeoff"});
     if (node.has("planner")) o.planner = PlannerOptions::from_config(node.child("planner"));
     o.library_file = node.get_string("library", o.library_file);
     o.mode = node.get_enum("mode", o.mode, {"multi", "single", "reactive", "oracle"});
@@ -28,11 +28,18 @@ PlannerNodeOptions PlannerNodeOptions::from_config(const config::Node& node, con
     o.replan_period_s = node.get_double("replan_period_s", o.replan_period_s, {0.0, 10.0});
     o.max_map_travel_m = node.get_double("max_map_travel_m", o.max_map_travel_m, {0.0, 100.0});
     o.max_last_map_age_s = node.get_double("max_last_map_age_s", o.max_last_map_age_s, {0.0, 3600.0});
+    if (node.has("takeoff")) {
+      const config::Node t = node.child("takeoff");
+      t.reject_unknown_keys({"start_speed_mps", "ramp_s"});
+      o.takeoff.start_speed_mps = t.get_double("start_speed_mps", o.takeoff.start_speed_mps, {0.05, 10.0});
+      o.takeoff.ramp_s = t.get_double("ramp_s", o.takeoff.ramp_s, {0.0, 600.0});
+    }
   }
   o.set_mode(o.mode);
   if (std::filesystem::path(o.library_file).is_relative())
     o.library_file = (std::filesystem::path(source_dir) / o.library_file).lexically_normal().string();
   o.planner.validate();
+  o.takeoff.validate();
   return o;
 }
 

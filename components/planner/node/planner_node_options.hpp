@@ -8,6 +8,7 @@
 
 #include "mav_config/config.hpp"
 #include "mav_planner/planner.hpp"
+#include "mav_planner/takeoff_ramp.hpp"
 
 namespace mav::planner {
 
@@ -18,9 +19,9 @@ struct PlannerNodeOptions {
   /// Fig. 9's comparison: "multi" (the three hypotheses, the seed's method), "single" (the mean
   /// map only), "reactive" (the mean map of the latest depth map only: the mapper runs with
   /// memory off), "oracle" (the simulator's true depth: the mapper runs with input truth).
-  /// The last three score one map; the mapper's own config makes them what they are, and the
-  /// planner checks that the maps it gets agree (a reactive planner on remembering maps is a
-  /// configuration error, logged and counted).
+  /// single and reactive score one map, the oracle the three true-depth maps as multi does; the
+  /// mapper's own config makes them what they are, and the planner checks that the maps it gets
+  /// agree (a reactive planner on remembering maps is a configuration error, logged and counted).
   std::string mode = "multi";
   /// Where the vehicle is going, world frame, m (the goal lies beyond the forest).
   Eigen::Vector2d goal_w_m = Eigen::Vector2d(420.0, 0.0);
@@ -48,10 +49,13 @@ struct PlannerNodeOptions {
   double max_map_travel_m = 3.0;
   /// ... or once that map is this old, s (a backstop).
   double max_last_map_age_s = 10.0;
+  /// The speed of the first plans and how fast it rises to planner.speed_mps (key `takeoff:`
+  /// with start_speed_mps, ramp_s), from the first plan of this process on.
+  TakeoffRamp takeoff;
 
   /// Keys planner, library, mode, goal_w_m, goal_tolerance_m, height_w_m, max_map_age_s,
   /// state_timeout_s, heading_from_velocity_above_mps, replan_period_s, max_map_travel_m,
-  /// max_last_map_age_s; unknown keys refused. Relative library
+  /// max_last_map_age_s, takeoff; unknown keys refused. Relative library
   /// paths are resolved against source_dir.
   static PlannerNodeOptions from_config(const config::Node& node, const std::string& source_dir);
   /// Sets the mode and the hypotheses it scores (multi: three; the baselines: the mean map).
