@@ -14,7 +14,7 @@ max_map_travel_m: 3.0          # ... until the vehicle moved this far from where
 max_last_map_age_s: 10.0       # ... or it is this old
 takeoff:                       # the first plans slowly: the VO sees depth only once the vehicle moves
   start_speed_mps: 0.75
-  ramp_s: 4.0                  # then linearly up to planner.speed_mps
+  ramp_s: 8.0                  # then linearly up to planner.speed_mps
 planner:
   vehicle_radius_m: 0.35       # the simulated airframe is 0.25 m; 0.1 m for a voxel centre's offset
   safety_margin_m: 0.30
