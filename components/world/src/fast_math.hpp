@@ -10,9 +10,12 @@
 /// Marks a hot loop to be compiled twice, for AVX2 and for the x86-64 baseline, the right one
 /// picked at load time (GCC function multi-versioning). With floating-point contraction off
 /// (CMakeLists.txt) both compute the same IEEE operations lane by lane, so the images are
-/// bitwise the same on either kind of CPU; only the speed differs.
+/// bitwise the same on either kind of CPU; only the speed differs. Not under ThreadSanitizer:
+/// the ifunc resolver GCC generates runs while the dynamic loader relocates the executable,
+/// before TSan's runtime is initialised, and TSan's instrumentation of it crashed every test
+/// binary linking mav_world at load (SIGSEGV in libtsan, no output).
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
-    !defined(MAV_WORLD_NO_MULTIVERSION)
+    !defined(MAV_WORLD_NO_MULTIVERSION) && !defined(__SANITIZE_THREAD__)
 #define MAV_WORLD_MULTIVERSION __attribute__((target_clones("avx2", "default")))
 #else
 #define MAV_WORLD_MULTIVERSION
