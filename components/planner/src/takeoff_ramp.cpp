@@ -19,8 +19,8 @@ void TakeoffRamp::validate() const {
 double takeoff_speed_mps(const TakeoffRamp& ramp, double cruise_mps, double elapsed_s) {
   const double start = std::min(ramp.start_speed_mps, cruise_mps);
   if (ramp.ramp_s <= 0.0) return cruise_mps;
-  const double f = std::clamp(elapsed_s / ramp.ramp_s, 0.0, 1.0);  // NaN elapsed: clamp gives NaN
-  if (!std::isfinite(f)) return start;
+  if (!std::isfinite(elapsed_s)) return start;
+  const double f = std::clamp(elapsed_s / ramp.ramp_s, 0.0, 1.0);
   return start + (cruise_mps - start) * f;
 }
 

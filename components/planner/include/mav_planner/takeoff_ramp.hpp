@@ -18,8 +18,8 @@ struct TakeoffRamp {
 };
 
 /// The speed to plan with `elapsed_s` after the first plan: start_speed_mps rising linearly to
-/// cruise_mps over ramp_s (never above cruise_mps; cruise_mps before the first plan's time
-/// would be negative elapsed time, which gives the start speed).
+/// cruise_mps over ramp_s, never above cruise_mps. A negative or NaN elapsed_s gives the start
+/// speed; ramp_s 0 gives cruise_mps at once.
 double takeoff_speed_mps(const TakeoffRamp& ramp, double cruise_mps, double elapsed_s);
 
 }  // namespace mav::planner
