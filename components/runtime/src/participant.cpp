@@ -132,38 +132,40 @@ class ReaderCoreImpl final : public detail::ReaderCore, public dds::DataReaderLi
       reader_->set_listener(nullptr);
       subscriber_->delete_datareader(reader_);
     }
-    if (sample_ != nullptr) type_->deleteData(sample_);
+    for (void* spare : spare_samples_) type_->deleteData(spare);
     for (const Kept& k : kept_) type_->deleteData(k.sample);
   }
 
+  // Lock order: Fast DDS holds the reader's own mutex while it calls this listener, and
+  // take_next_sample() locks it again (recursively). So no mutex of ours is ever held across a
+  // call into the reader: that would be a "ours -> reader's" edge against the "reader's -> ours"
+  // one, the inversion ThreadSanitizer reports (and a real deadlock if any other thread ever took
+  // ours first and then the reader's). Ours are held only around our own state and the handler.
   void on_data_available(dds::DataReader* reader) override {
     if (deferred_) {
       keep_available(reader);
       return;
     }
-    // One sample buffer per reader, reused: an image's 300 kB vector keeps its capacity instead of
-    // being allocated and freed per sample. Receive threads of different transports may call in
-    // concurrently, hence the (normally uncontended) lock.
-    std::lock_guard<std::mutex> take_lock(take_mutex_);
-    if (sample_ == nullptr) sample_ = type_->createData();
-    void* sample = sample_;
+    // Sample buffers are reused: an image's 300 kB vector keeps its capacity instead of being
+    // allocated and freed per sample. Receive threads of different transports may call in
+    // concurrently; each call takes its own buffer, so normally there is exactly one.
+    void* sample = acquire_spare_sample();
     dds::SampleInfo info;
     while (reader->take_next_sample(sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
-      if (!accept(sample)) {
-        taken_.fetch_add(1, std::memory_order_relaxed);
-        continue;
-      }
       taken_.fetch_add(1, std::memory_order_relaxed);
-      deliver(sample, ReceiveInfo{to_ns(info.source_timestamp), wall_now_ns()});
+      // One sample at a time through the validator and the handler, as a handler expects.
+      std::lock_guard<std::mutex> handler_lock(handler_mutex_);
+      if (accept(sample)) deliver(sample, ReceiveInfo{to_ns(info.source_timestamp), wall_now_ns()});
     }
+    release_spare_sample(sample);
   }
 
   /// Lockstep member: hands the kept samples due at `tick_ns` to the handler, in arrival order.
   void deliver_due(std::int64_t tick_ns) {
     std::vector<Kept> due;
     {
-      std::lock_guard<std::mutex> lock(take_mutex_);
+      std::lock_guard<std::mutex> lock(kept_mutex_);
       auto not_due = std::stable_partition(kept_.begin(), kept_.end(), [&](const Kept& k) {
         return lockstep_sample_due(k.info.source_t_ns, tick_ns);
       });
@@ -171,7 +173,10 @@ class ReaderCoreImpl final : public detail::ReaderCore, public dds::DataReaderLi
       kept_.erase(kept_.begin(), not_due);
     }
     for (const Kept& k : due) {
-      deliver(k.sample, k.info);
+      {
+        std::lock_guard<std::mutex> handler_lock(handler_mutex_);
+        deliver(k.sample, k.info);
+      }
       type_->deleteData(k.sample);
     }
   }
@@ -193,29 +198,53 @@ class ReaderCoreImpl final : public detail::ReaderCore, public dds::DataReaderLi
     ReceiveInfo info;
   };
 
-  /// Lockstep member: takes every sample into its own buffer and keeps it for its tick.
+  /// Lockstep member: takes every sample into its own buffer and keeps it for its tick (taken
+  /// without our lock held, see the lock-order note at on_data_available).
   void keep_available(dds::DataReader* reader) {
     bool kept_any = false;
-    {
-      std::lock_guard<std::mutex> take_lock(take_mutex_);
-      dds::SampleInfo info;
-      while (true) {
-        void* sample = type_->createData();
-        if (reader->take_next_sample(sample, &info) != ReturnCode_t::RETCODE_OK) {
-          type_->deleteData(sample);
-          break;
-        }
-        if (info.valid_data && accept(sample)) {
-          kept_.push_back({sample, ReceiveInfo{to_ns(info.source_timestamp), wall_now_ns()}});
-        } else {
-          type_->deleteData(sample);
-          if (!info.valid_data) continue;
-        }
-        taken_.fetch_add(1, std::memory_order_relaxed);
-        kept_any = true;
+    dds::SampleInfo info;
+    while (true) {
+      void* sample = type_->createData();
+      if (reader->take_next_sample(sample, &info) != ReturnCode_t::RETCODE_OK) {
+        type_->deleteData(sample);
+        break;
       }
+      if (!info.valid_data) {
+        type_->deleteData(sample);
+        continue;
+      }
+      taken_.fetch_add(1, std::memory_order_relaxed);
+      kept_any = true;
+      bool accepted = false;
+      {
+        std::lock_guard<std::mutex> handler_lock(handler_mutex_);
+        accepted = accept(sample);
+      }
+      if (!accepted) {
+        type_->deleteData(sample);
+        continue;
+      }
+      std::lock_guard<std::mutex> lock(kept_mutex_);
+      kept_.push_back({sample, ReceiveInfo{to_ns(info.source_timestamp), wall_now_ns()}});
     }
     if (kept_any && on_kept_ != nullptr && *on_kept_) (*on_kept_)();
+  }
+
+  void* acquire_spare_sample() {
+    {
+      std::lock_guard<std::mutex> lock(spare_mutex_);
+      if (!spare_samples_.empty()) {
+        void* sample = spare_samples_.back();
+        spare_samples_.pop_back();
+        return sample;
+      }
+    }
+    return type_->createData();
+  }
+
+  void release_spare_sample(void* sample) {
+    std::lock_guard<std::mutex> lock(spare_mutex_);
+    spare_samples_.push_back(sample);
   }
 
   /// False (counted, logged) when the validator refuses the sample.
@@ -261,11 +290,13 @@ class ReaderCoreImpl final : public detail::ReaderCore, public dds::DataReaderLi
   detail::ErasedHandler handler_;
   RateLimiter reject_log_;
   RateLimiter error_log_;
-  std::mutex take_mutex_;
-  void* sample_ = nullptr;
+  std::mutex handler_mutex_;  // around accept() and deliver(): the validator, handler, rate limiters
+  std::mutex spare_mutex_;
+  std::vector<void*> spare_samples_;  // guarded by spare_mutex_
   const bool deferred_;
   const std::function<void()>* on_kept_;
-  std::vector<Kept> kept_;  // guarded by take_mutex_
+  std::mutex kept_mutex_;
+  std::vector<Kept> kept_;  // guarded by kept_mutex_
 };
 
 }  // namespace
