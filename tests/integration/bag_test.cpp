@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -160,15 +161,33 @@ TEST_F(Bag, RecordHoldsEveryMessageAndReplayGivesThemBack) {
   for (const auto& s : nj["schemas"]) idl_schemas = idl_schemas && s["encoding"] == "ros2idl";
   EXPECT_TRUE(idl_schemas);
 
-  // Replay into a second recording: the same bytes on every topic.
+  // Replay into a second recording: the same bytes on every topic. The recorder subscribes
+  // first (to this test's publishers, still alive on the same topics), so that the replay's
+  // writers meet readers that exist already rather than ones created on their discovery.
   ChildProcess rec(mav_cmd("record --out " + second + " --wait 0 --topics '/mav1/*'"), second + ".log");
+  ASSERT_TRUE(mav::test::wait_until(
+      [&] {
+        return pubs.imu.matched_subscribers() > 0 && pubs.image.matched_subscribers() > 0 &&
+               pubs.state.matched_subscribers() > 0;
+      },
+      std::chrono::seconds(20)))
+      << mav::test::slurp(second + ".log");
   const auto replay = run_command(mav_cmd("replay " + first + " --wait 10 --json"));
   ASSERT_EQ(replay.exit_code, 0) << replay.err;
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   EXPECT_EQ(rec.stop(), 0) << mav::test::slurp(second + ".log");
   const auto rj = nlohmann::json::parse(replay.out);
   EXPECT_EQ(rj["messages"].get<std::uint64_t>(), 266u);
-  EXPECT_EQ(payloads(second), payloads(first));
+  const auto replayed = payloads(second), recorded = payloads(first);
+  for (const auto& [topic, messages] : recorded) {
+    const auto it = replayed.find(topic);
+    ASSERT_TRUE(it != replayed.end()) << topic << " missing from the second recording";
+    EXPECT_EQ(it->second.size(), messages.size()) << topic;
+    for (std::size_t i = 0; i < std::min(messages.size(), it->second.size()); ++i) {
+      EXPECT_TRUE(it->second[i] == messages[i]) << topic << ": message " << i << " differs";
+    }
+  }
+  EXPECT_EQ(replayed.size(), recorded.size());
 }
 
 TEST_F(Bag, APatternMatchingNothingIsRefusedWithTheTopicsPresent) {

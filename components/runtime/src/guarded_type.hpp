@@ -3,10 +3,12 @@
 // fastcdr throws on (mav_runtime/cdr_guard.hpp): Fast DDS calls it inside take_next_sample on
 // its listener thread, where an exception would end the process. Every type the participant
 // registers is wrapped (Participant::Impl::topic_for), writers' types too: serialize and the
-// rest go straight through, so a writer behaves exactly as with the generated type.
+// rest go straight through (getKey under a lock, see there), so a writer behaves exactly as with
+// the generated type.
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
 #include <memory>
+#include <mutex>
 
 #include "mav_runtime/cdr_guard.hpp"
 
@@ -36,7 +38,12 @@ class GuardedType : public eprosima::fastdds::dds::TopicDataType {
   }
   void* createData() override { return inner_->createData(); }
   void deleteData(void* data) override { inner_->deleteData(data); }
+  /// Serialised: fastddsgen's getKey() serialises the key into a buffer that is a member of the
+  /// type object, and Fast DDS 2.9 calls it outside the writer's lock, so two threads writing
+  /// one topic (or a receive thread and a writer of the same type) raced on that buffer (found by
+  /// ThreadSanitizer in controller_node_test): a torn key is a wrong instance.
   bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool force_md5) override {
+    std::lock_guard<std::mutex> lock(key_mutex_);
     return inner_->getKey(data, handle, force_md5);
   }
   bool is_bounded() const override { return inner_->is_bounded(); }
@@ -45,6 +52,7 @@ class GuardedType : public eprosima::fastdds::dds::TopicDataType {
 
  private:
   std::unique_ptr<eprosima::fastdds::dds::TopicDataType> inner_;
+  std::mutex key_mutex_;
 };
 
 }  // namespace mav::runtime

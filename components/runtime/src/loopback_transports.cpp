@@ -235,9 +235,18 @@ std::unique_ptr<PortProbeLock> apply_transport(const TransportRequest& request,
       auto udp = loopback_udp(qos, kShmParticipantIds);
       qos.wire_protocol().default_unicast_locator_list.clear();  // each transport's own: SHM and UDP
       qos.transport().use_builtin_transports = false;
+#if defined(__SANITIZE_THREAD__)
+      // ThreadSanitizer build: user data over the same UDP loopback instead. TSan cannot follow
+      // the ordering inside a shared-memory segment (the uninstrumented library's robust mutexes
+      // and atomics in the segment, often across processes): every sample written there would
+      // be reported as a race, in Fast DDS's memory, not this project's. The normal and the
+      // ASan builds test the shared-memory path.
+      qos.transport().user_transports = {udp};
+#else
       auto shm = std::make_shared<rtps::SharedMemTransportDescriptor>();
       shm->segment_size(kShmSegmentBytes);
       qos.transport().user_transports = {shm, udp};
+#endif
       return lock;
     }
     case Transport::kUdp: {

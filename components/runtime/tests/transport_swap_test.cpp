@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -166,6 +167,14 @@ class HostPair {
 class TransportSwap : public ::testing::TestWithParam<Transport> {};
 
 TEST_P(TransportSwap, ReliableTopicDeliversEverySample) {
+  // Fast DDS 2.9's TCP transport closes a socket while its own receive thread is still in recv()
+  // on it: ThreadSanitizer reports that race inside the (stripped) library, where no suppression
+  // can name it without hiding every race on a Fast DDS thread. The normal and ASan builds run
+  // this case; no component uses TCP unless a deploy file asks for it.
+  const char* sanitized = std::getenv("MAV_SANITIZED");
+  if (GetParam() == Transport::kTcp && sanitized != nullptr && std::string(sanitized) == "thread") {
+    GTEST_SKIP() << "TCP under ThreadSanitizer: a race inside Fast DDS's TCP transport";
+  }
   HostPair pair(GetParam(), "off", "reliable");
   ASSERT_TRUE(pair.matched());
   pair.publish_all(std::chrono::microseconds(1000));
