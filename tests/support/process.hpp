@@ -1,5 +1,6 @@
 #pragma once
 // Test support: run the project's executables as child processes and capture what they print.
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -62,9 +63,15 @@ namespace mav::test {
 class ChildProcess {
  public:
   ChildProcess(const std::string& command, const std::string& log_path) {
+    const pid_t test_pid = ::getpid();
     pid_ = ::fork();
     if (pid_ == 0) {
       ::setpgid(0, 0);
+      // A test that dies without its destructors (a crash, a sanitizer's abort) must not leave
+      // its components running for the next tests: SIGTERM when the test process goes (kept
+      // across the exec below). The parent may already be gone by now: then stop at once.
+      ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+      if (::getppid() != test_pid) ::_exit(127);
       const std::string full = "exec " + command + " >" + log_path + " 2>&1 </dev/null";
       ::execl("/bin/sh", "sh", "-c", full.c_str(), static_cast<char*>(nullptr));
       ::_exit(127);
