@@ -27,39 +27,65 @@ std::string scalar_text(const YAML::Node& n) {
 /// 0.5) and nobody could tell which one ruled. Walks the tree iteratively (a fuzzed file can
 /// nest deeply).
 void check_unique_keys(const YAML::Node& root, const std::string& file) {
-  std::vector<std::pair<YAML::Node, std::string>> todo{{root, ""}};
   // Aliases are shared, not copied: a file of aliases to aliases ("billion laughs") or to an
   // enclosing node would expand without end. No real config comes near this many nodes (the
   // largest, deploy/all_in_one.yaml, has ~130); at a million, every such file cost the fuzzer
   // ~1 s under ASan, which is what held fuzz_options to 63 inputs a second.
   constexpr std::size_t kMaxNodes = 100'000;
-  std::size_t visited = 0;
-  while (!todo.empty()) {
-    if (++visited > kMaxNodes) {
-      throw ConfigError(file, "", "at most " + std::to_string(kMaxNodes) + " nodes once aliases are expanded",
-                        "more (aliases of aliases, or one inside its own anchor)");
+  // Every visited node and how it was reached; a key's path is spelled out only for the error
+  // message. Building each node's path as it is visited cost O(depth^2) bytes: an anchor that
+  // contains its own alias nests 100 000 deep, and the walk took over 13 s (fuzz_config).
+  struct Step {
+    YAML::Node node;
+    std::size_t parent;  // index into steps; npos for the root
+    bool in_sequence;    // reached as a sequence element (index) or as a mapping's value (key)
+    YAML::Node key;      // the mapping's key node (a scalar; "" stands for any other key)
+    std::size_t index;   // the sequence element's index
+  };
+  constexpr std::size_t kRoot = static_cast<std::size_t>(-1);
+  std::vector<Step> steps{{root, kRoot, false, YAML::Node(""), 0}};
+  std::vector<std::size_t> todo{0};
+  const auto path_of = [&steps](std::size_t at, const std::string& last_key) {
+    std::vector<std::string> parts{last_key};
+    for (; at != kRoot && steps[at].parent != kRoot; at = steps[at].parent) {
+      const Step& s = steps[at];
+      parts.push_back(s.in_sequence ? "[" + std::to_string(s.index) + "]" : "." + s.key.Scalar());
     }
-    // Not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
-    const YAML::Node node = todo.back().first;
-    const std::string path = todo.back().second;
+    std::string path;
+    for (auto it = parts.rbegin(); it != parts.rend(); ++it) path += *it;
+    if (!path.empty() && path[0] == '.') path.erase(0, 1);
+    constexpr std::size_t kShownChars = 240;
+    if (path.size() > kShownChars) path = "..." + path.substr(path.size() - kShownChars);
+    return path;
+  };
+  while (!todo.empty()) {
+    const std::size_t at = todo.back();
     todo.pop_back();
-    const auto join = [&path](const std::string& k) { return path.empty() ? k : path + "." + k; };
+    const YAML::Node node = steps[at].node;
+    const auto push = [&](const YAML::Node& child, bool in_sequence, const YAML::Node& key, std::size_t index) {
+      if (steps.size() >= kMaxNodes) {
+        throw ConfigError(file, "", "at most " + std::to_string(kMaxNodes) + " nodes once aliases are expanded",
+                          "more (aliases of aliases, or one inside its own anchor)");
+      }
+      steps.push_back({child, at, in_sequence, key, index});
+      todo.push_back(steps.size() - 1);
+    };
     if (node.IsMap()) {
       std::map<std::string, int> first_line;
       for (const auto& kv : node) {
-        const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
         if (kv.first.IsScalar()) {
+          const std::string& key = kv.first.Scalar();
           const int line = kv.first.Mark().line + 1;
           const auto [it, fresh] = first_line.emplace(key, line);
           if (!fresh) {
-            throw ConfigError(file, join(key), "each key once in a mapping",
+            throw ConfigError(file, path_of(at, (at == 0 ? "" : ".") + key), "each key once in a mapping",
                               "it twice (lines " + std::to_string(it->second) + " and " + std::to_string(line) + ")");
           }
         }
-        todo.emplace_back(kv.second, join(key));
+        push(kv.second, false, kv.first.IsScalar() ? kv.first : YAML::Node(""), 0);
       }
     } else if (node.IsSequence()) {
-      for (std::size_t i = 0; i < node.size(); ++i) todo.emplace_back(node[i], path + "[" + std::to_string(i) + "]");
+      for (std::size_t i = 0; i < node.size(); ++i) push(node[i], true, YAML::Node(""), i);
     }
   }
 }

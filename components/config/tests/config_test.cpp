@@ -115,8 +115,14 @@ TEST(Config, RepeatedKeyIsRefusedWithBothLines) {
     EXPECT_STREQ(e.what(), "deploy.yaml: key 'restart.backoff_s': expected each key once in a mapping, got it twice "
                            "(lines 2 and 4)");
   }
-  // In a mapping inside a list too; the same key in two mappings is fine.
-  EXPECT_THROW(mav::config::Node::from_string("hosts:\n  - {a: 1, a: 2}\n", "x.yaml"), mav::config::ConfigError);
+  // In a mapping inside a list too, named with the element's index; the same key in two
+  // mappings is fine.
+  try {
+    mav::config::Node::from_string("hosts:\n  - {a: 1}\n  - {b: {a: 1, a: 2}}\n", "x.yaml");
+    FAIL() << "a repeated key in a list was accepted";
+  } catch (const mav::config::ConfigError& e) {
+    EXPECT_EQ(e.key(), "hosts[1].b.a");
+  }
   EXPECT_NO_THROW(mav::config::Node::from_string("a: {k: 1}\nb: {k: 2}\n", "x.yaml"));
 }
 
@@ -136,4 +142,17 @@ TEST(Config, AliasExpansionIsBounded) {
     small += "]\n";
   }
   EXPECT_NO_THROW(mav::config::Node::from_string(small, "many_aliases.yaml"));
+}
+
+// An anchor holding its own alias is an endless nesting; found by fuzz_config as a 77-byte file
+// that took over 13 s (each node's path string was built as it was visited: O(depth^2)). Refused
+// by the node bound, and the walk is linear in the nodes it visits.
+TEST(Config, AnAnchorInsideItselfIsRefused) {
+  const std::string yaml = "a: &x {b: [1, 2.5, {in: *x}]}\nc: *x\n";
+  try {
+    mav::config::Node::from_string(yaml, "self.yaml");
+    FAIL() << "a self-referencing anchor was accepted";
+  } catch (const mav::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("nodes once aliases are expanded"), std::string::npos) << e.what();
+  }
 }

@@ -19,7 +19,10 @@ CampaignSpec CampaignSpec::load(const std::string& path, const std::string& sour
     std::string mission = d.require_string(name);
     if (std::filesystem::path(mission).is_relative())
       mission = (std::filesystem::path(source_dir) / mission).lexically_normal().string();
-    if (!std::filesystem::exists(mission)) d.fail(name, "an existing mission file", mission);
+    // The error_code form: a name the file system refuses (too long, say) is "no such file",
+    // not a filesystem_error out of a config loader (found by fuzz_mission).
+    std::error_code ec;
+    if (!std::filesystem::exists(mission, ec)) d.fail(name, "an existing mission file", mission);
     c.densities.push_back({name, mission});
   }
   c.modes = n.get_string_list("modes", c.modes);

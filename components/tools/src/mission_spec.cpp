@@ -32,7 +32,10 @@ MissionSpec MissionSpec::load(const std::string& path, const std::string& source
   m.world_file = n.require_string("world");
   if (std::filesystem::path(m.world_file).is_relative())
     m.world_file = (std::filesystem::path(source_dir) / m.world_file).lexically_normal().string();
-  if (!std::filesystem::exists(m.world_file)) n.fail("world", "an existing world file", m.world_file);
+  // error_code forms of exists(): a path the file system refuses (too long, say) is "no such
+  // file", not a filesystem_error out of the loader (found by fuzz_mission).
+  std::error_code ec;
+  if (!std::filesystem::exists(m.world_file, ec)) n.fail("world", "an existing world file", m.world_file);
   if (n.has("seed")) m.seed = static_cast<int>(n.require_int("seed", {0, 1e9}));
   m.speed_mps = n.get_double("speed_mps", m.speed_mps, {0.2, 3.0});
   // The library's turns are as tight as its design speed allows (bank and yaw-rate limits):
@@ -43,10 +46,10 @@ MissionSpec MissionSpec::load(const std::string& path, const std::string& source
                                        ? (std::filesystem::path(source_dir) / library).lexically_normal().string()
                                        : library;
   if (!library_key.empty()) {
-    if (!std::filesystem::exists(library_path)) n.fail("planner_library", "an existing library file", library_path);
+    if (!std::filesystem::exists(library_path, ec)) n.fail("planner_library", "an existing library file", library_path);
     m.planner_library = library_path;
   }
-  if (std::filesystem::exists(library_path)) {
+  if (std::filesystem::exists(library_path, ec)) {
     m.library_speed_mps = planner::load_library(library_path).options.speed_mps;
     if (m.speed_mps > m.library_speed_mps + 1e-9)
       n.fail("speed_mps", library_speed_limit(m.library_speed_mps, library_path), config::format_number(m.speed_mps));
