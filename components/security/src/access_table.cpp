@@ -112,9 +112,10 @@ Protection parse_protection(std::string_view text) {
   throw std::invalid_argument("protection kind must be NONE|SIGN|ENCRYPT, got '" + std::string(text) + "'");
 }
 
-std::vector<TopicProtectionRule> topic_protection_rules(Protection simulation_topics) {
+std::vector<TopicProtectionRule> topic_protection_rules(Protection simulation_topics, Protection flight_metadata) {
   using P = Protection;
   const P sim = simulation_topics;
+  const P meta = flight_metadata;
   // Bulk streams are encrypted too. They were signed only (GMAC, data and metadata SIGN: video
   // and depth of a forest are not secret, what matters is that nobody can feed the VO forged
   // frames), but Fast DDS 2.9 fails to decode signed payloads of reliable and asynchronous
@@ -129,23 +130,23 @@ std::vector<TopicProtectionRule> topic_protection_rules(Protection simulation_to
   // a real vehicle would not pay (`mav security init --simulation-topics ENCRYPT` protects them
   // too). rt/*/sim/depth must precede rt/*/sim/* (the first matching rule applies).
   return {
-      {"rt/*/camera/*", P::kEncrypt, P::kEncrypt, "camera images, video and its shards"},
-      {"rt/*/vo/depth", P::kEncrypt, P::kEncrypt, "depth maps"},
-      {"rt/*/map/*", P::kEncrypt, P::kEncrypt, "occupancy and obstacle maps"},
+      {"rt/*/camera/*", P::kEncrypt, meta, "camera images, video and its shards"},
+      {"rt/*/vo/depth", P::kEncrypt, meta, "depth maps"},
+      {"rt/*/map/*", P::kEncrypt, meta, "occupancy and obstacle maps"},
       {"rt/*/sim/depth", sim, sim, "simulated ground-truth depth images (simulation only)"},
-      {"rt/*/control/*", P::kEncrypt, P::kEncrypt, "attitude commands and wind estimate"},
-      {"rt/*/plan/*", P::kEncrypt, P::kEncrypt, "trajectories and planned paths"},
-      {"rt/*/state", P::kEncrypt, P::kEncrypt, "vehicle state"},
-      {"rt/*/odom", P::kEncrypt, P::kEncrypt, "odometry"},
+      {"rt/*/control/*", P::kEncrypt, meta, "attitude commands and wind estimate"},
+      {"rt/*/plan/*", P::kEncrypt, meta, "trajectories and planned paths"},
+      {"rt/*/state", P::kEncrypt, meta, "vehicle state"},
+      {"rt/*/odom", P::kEncrypt, meta, "odometry"},
       {"rt/*/sim/*", sim, sim, "simulator truth, events and lockstep acknowledgements (simulation only)"},
       {"rt/clock", sim, sim, "simulated clock, lockstep ticks (simulation only)"},
-      {"rt/*/status", P::kEncrypt, P::kEncrypt, "heartbeats"},
-      {"*", P::kEncrypt, P::kEncrypt, "everything else (IMU, range, VO pose, tools): confidential by default"},
+      {"rt/*/status", P::kEncrypt, meta, "heartbeats"},
+      {"*", P::kEncrypt, meta, "everything else (IMU, range, VO pose, tools): confidential by default"},
   };
 }
 
-TopicProtectionRule protection_for(std::string_view topic, Protection simulation_topics) {
-  const std::vector<TopicProtectionRule> rules = topic_protection_rules(simulation_topics);
+TopicProtectionRule protection_for(std::string_view topic, Protection simulation_topics, Protection flight_metadata) {
+  const std::vector<TopicProtectionRule> rules = topic_protection_rules(simulation_topics, flight_metadata);
   for (const auto& rule : rules) {
     if (topic_matches(rule.topic_expression, topic)) return rule;
   }

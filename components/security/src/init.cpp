@@ -61,7 +61,8 @@ SecurityInitResult init_security(const SecurityInitOptions& options) {
                                                                   permissions_ca_key.get());
 
   DocumentScope scope{options.domain_min, options.domain_max, result.not_before_unix_s, result.not_after_unix_s};
-  const std::string governance = governance_xml(scope, parse_protection(options.rtps_protection), parse_protection(options.simulation_topics));
+  const std::string governance = governance_xml(scope, parse_protection(options.rtps_protection), parse_protection(options.simulation_topics),
+                     parse_protection(options.flight_metadata));
 
   const HostSecurityFiles shared = security_files(dir, "");
   std::vector<PendingFile> files;

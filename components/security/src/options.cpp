@@ -57,6 +57,9 @@ void SecurityInitOptions::validate() const {
   if (!contains(allowed_rtps_protections(), rtps_protection)) {
     throw ConfigError(kOwner, "rtps_protection", join(allowed_rtps_protections()), "'" + rtps_protection + "'");
   }
+  if (flight_metadata != "ENCRYPT" && flight_metadata != "SIGN") {
+    throw ConfigError(kOwner, "flight_metadata", "ENCRYPT|SIGN", "'" + flight_metadata + "'");
+  }
   if (!contains(allowed_rtps_protections(), simulation_topics)) {
     throw ConfigError(kOwner, "simulation_topics", join(allowed_rtps_protections()), "'" + simulation_topics + "'");
   }

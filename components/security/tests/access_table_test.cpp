@@ -70,6 +70,13 @@ TEST(AccessTable, EveryFlightStreamEncrypted) {
       EXPECT_EQ(protection_for(t, sim).metadata, Protection::kEncrypt) << t;
     }
   }
+  // --flight-metadata SIGN: the submessages signed, the payload still encrypted; the simulator's
+  // streams keep their own choice.
+  for (const char* t : {"rt/mav1/state", "rt/mav1/plan/trajectory", "rt/mav1/imu", "rt/mav1/camera/front/image_raw"}) {
+    EXPECT_EQ(protection_for(t, Protection::kNone, Protection::kSign).data, Protection::kEncrypt) << t;
+    EXPECT_EQ(protection_for(t, Protection::kNone, Protection::kSign).metadata, Protection::kSign) << t;
+  }
+  EXPECT_EQ(protection_for("rt/clock", Protection::kNone, Protection::kSign).metadata, Protection::kNone);
   EXPECT_EQ(protection_for("rt/mav1/sim/depth").topic_expression, "rt/*/sim/depth");  // before rt/*/sim/*
   EXPECT_EQ(protection_for("rt/mav1/imu").topic_expression, "*");
   EXPECT_EQ(topic_protection_rules().back().topic_expression, "*");
@@ -181,6 +188,8 @@ TEST(Options, BadValuesNameTheKeyAndTheAllowedValues) {
   EXPECT_NE(with([](auto& c) { c.rtps_protection = "sign"; }).find("NONE|SIGN|ENCRYPT, got 'sign'"),
             std::string::npos);
   EXPECT_NE(with([](auto& c) { c.simulation_topics = "open"; }).find("key 'simulation_topics'"), std::string::npos);
+  // The payload of a flight stream is never left unencrypted: NONE is not a metadata choice.
+  EXPECT_NE(with([](auto& c) { c.flight_metadata = "NONE"; }).find("key 'flight_metadata'"), std::string::npos);
   EXPECT_NE(with([](auto& c) { c.not_before_unix_s = 5; }).find("both validity overrides"), std::string::npos);
   EXPECT_NE(with([](auto& c) { c.not_before_unix_s = 5, c.not_after_unix_s = 5; }).find("key 'not_after_unix_s'"),
             std::string::npos);

@@ -42,12 +42,13 @@ int run_init(const InitFlags& flags) {
   for (const auto& f : r.files) std::printf("wrote %s\n", f.c_str());
   std::string hosts;
   for (const auto& h : flags.options.hosts) hosts += (hosts.empty() ? "" : ", ") + h;
-  std::printf("DDS Security set for %s in %s: valid %s to %s, domains %d-%d, rtps protection %s, simulation topics %s.\n"
+  std::printf("DDS Security set for %s in %s: valid %s to %s, domains %d-%d, rtps protection %s, simulation topics %s, flight metadata %s.\n"
               "Each host needs the shared files and its own folder (never another host's key.pem); "
               "start components with --security DIR --host HOST, or put `security: DIR` in the deploy file.\n",
               hosts.c_str(), flags.options.out_dir.c_str(), utc_date(r.not_before_unix_s).c_str(),
               utc_date(r.not_after_unix_s).c_str(), flags.options.domain_min, flags.options.domain_max,
-              flags.options.rtps_protection.c_str(), flags.options.simulation_topics.c_str());
+              flags.options.rtps_protection.c_str(), flags.options.simulation_topics.c_str(),
+              flags.options.flight_metadata.c_str());
   return 0;
 }
 
@@ -276,6 +277,9 @@ void register_security_command(CLI::App& app) {
       ->capture_default_str();
   i->add_option("--simulation-topics", init->options.simulation_topics,
                 "per-message protection of the simulator's streams (rt/clock, rt/*/sim/*): NONE|SIGN|ENCRYPT")
+      ->capture_default_str();
+  i->add_option("--flight-metadata", init->options.flight_metadata,
+                "submessage protection of the flight streams (their payload is always encrypted): ENCRYPT|SIGN")
       ->capture_default_str();
   i->add_flag("--force", init->options.overwrite, "replace the files of an existing set");
   i->final_callback([init] { throw CLI::RuntimeError(run_init(*init)); });

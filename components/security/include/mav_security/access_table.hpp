@@ -53,9 +53,11 @@ std::string known_host_names();
 /// pilot events, which no real vehicle has) with `simulation_topics`, and a catch-all "*"
 /// (ENCRYPT) last, so a topic added later is confidential until classified. Access control
 /// applies to every rule: only authenticated hosts with the grant read or write any topic.
-std::vector<TopicProtectionRule> topic_protection_rules(Protection simulation_topics = Protection::kNone);
+std::vector<TopicProtectionRule> topic_protection_rules(Protection simulation_topics = Protection::kNone,
+                                                       Protection flight_metadata = Protection::kEncrypt);
 /// The rule that applies to `topic` (the catch-all when nothing else matches).
-TopicProtectionRule protection_for(std::string_view topic, Protection simulation_topics = Protection::kNone);
+TopicProtectionRule protection_for(std::string_view topic, Protection simulation_topics = Protection::kNone,
+                                   Protection flight_metadata = Protection::kEncrypt);
 
 /// fnmatch(3) without FNM_PATHNAME, as the builtin access-control plugin matches topic names.
 bool topic_matches(std::string_view pattern, std::string_view topic);

@@ -18,9 +18,10 @@ struct DocumentScope {
 
 /// Domain rule: unauthenticated participants refused, join access control on, discovery and
 /// liveliness encrypted, `rtps_protection` on whole messages, then
-/// topic_protection_rules(simulation_topics).
+/// topic_protection_rules(simulation_topics, flight_metadata).
 std::string governance_xml(const DocumentScope& scope, Protection rtps_protection,
-                           Protection simulation_topics = Protection::kNone);
+                           Protection simulation_topics = Protection::kNone,
+                           Protection flight_metadata = Protection::kEncrypt);
 
 /// One grant for `subject_name` (the host certificate's subject, RFC 2253: "CN=mav vehicle,O=mav"):
 /// an allow rule with the host's publish and subscribe patterns, default DENY.

@@ -30,6 +30,10 @@ struct SecurityInitOptions {
   /// ENCRYPT. NONE by default: they exist only on a test rig, stay access-controlled, and
   /// encrypting the 200 Hz clock and ground truth to every process is a cost no real vehicle has.
   std::string simulation_topics = "NONE";
+  /// Submessage (metadata) protection of every flight stream, whose payload is always
+  /// encrypted: ENCRYPT|SIGN. SIGN keeps heartbeats, acknowledgements and sequence numbers
+  /// unforgeable without encrypting an already encrypted payload a second time per sample.
+  std::string flight_metadata = "ENCRYPT";
   /// Replace files of an existing set (false: refuse, so a deployed fleet's keys are not lost).
   bool overwrite = false;
   /// Validity window override in seconds since the epoch (UTC), both or neither: for tests
