@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <ios>
 #include <map>
@@ -22,34 +24,43 @@ std::string scalar_text(const YAML::Node& n) {
   return "nothing";
 }
 
-/// Refuses a mapping that gives one key twice. YAML 1.2 forbids it, but yaml-cpp keeps both and
-/// answers lookups with the first: deploy/vehicle.yaml had each `backoff_s` twice (0.1 and
-/// 0.5) and nobody could tell which one ruled. Walks the tree iteratively (a fuzzed file can
-/// nest deeply).
-void check_unique_keys(const YAML::Node& root, const std::string& file) {
-  // Aliases are shared, not copied: a file of aliases to aliases ("billion laughs") or to an
-  // enclosing node would expand without end. No real config comes near this many nodes (the
-  // largest, deploy/all_in_one.yaml, has ~130); at a million, every such file cost the fuzzer
-  // ~1 s under ASan, which is what held fuzz_options to 63 inputs a second.
-  constexpr std::size_t kMaxNodes = 100'000;
-  // Every visited node and how it was reached; a key's path is spelled out only for the error
-  // message. Building each node's path as it is visited cost O(depth^2) bytes: an anchor that
-  // contains its own alias nests 100 000 deep, and the walk took over 13 s (fuzz_config).
-  struct Step {
+/// The distinct mappings and sequences of a document, each once however many aliases share it,
+/// with how the first visit reached it (for error messages) and what it holds.
+class ContainerGraph {
+ public:
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  struct Container {
     YAML::Node node;
-    std::size_t parent;  // index into steps; npos for the root
-    bool in_sequence;    // reached as a sequence element (index) or as a mapping's value (key)
-    YAML::Node key;      // the mapping's key node (a scalar; "" stands for any other key)
-    std::size_t index;   // the sequence element's index
+    std::size_t parent = kNone;  // the container it was first reached from
+    bool in_sequence = false;    // reached as a sequence element (index) or a mapping's value (key)
+    std::string key;             // that mapping key
+    std::size_t index = 0;       // that sequence index
+    std::vector<std::size_t> children;  // containers it holds, once per occurrence
+    std::uint64_t scalars = 0;          // scalar and null values it holds
   };
-  constexpr std::size_t kRoot = static_cast<std::size_t>(-1);
-  std::vector<Step> steps{{root, kRoot, false, YAML::Node(""), 0}};
-  std::vector<std::size_t> todo{0};
-  const auto path_of = [&steps](std::size_t at, const std::string& last_key) {
+
+  /// The id of `node` (a mapping or sequence), and whether it is new. Aliases are the same
+  /// yaml-cpp node: equal by is(), bucketed by where the node starts in the text.
+  std::pair<std::size_t, bool> intern(const YAML::Node& node) {
+    auto& bucket = by_position_[node.Mark().pos];
+    for (std::size_t id : bucket) {
+      if (containers_[id].node.is(node)) return {id, false};
+    }
+    Container fresh;
+    fresh.node = node;
+    containers_.push_back(std::move(fresh));
+    bucket.push_back(containers_.size() - 1);
+    return {containers_.size() - 1, true};
+  }
+  Container& operator[](std::size_t id) { return containers_[id]; }
+  std::size_t size() const { return containers_.size(); }
+
+  /// "a.b[3].c" for a key of container `id`.
+  std::string path_of(std::size_t id, const std::string& last_key) const {
     std::vector<std::string> parts{last_key};
-    for (; at != kRoot && steps[at].parent != kRoot; at = steps[at].parent) {
-      const Step& s = steps[at];
-      parts.push_back(s.in_sequence ? "[" + std::to_string(s.index) + "]" : "." + s.key.Scalar());
+    for (; id != kNone && containers_[id].parent != kNone; id = containers_[id].parent) {
+      const Container& c = containers_[id];
+      parts.push_back(c.in_sequence ? "[" + std::to_string(c.index) + "]" : "." + c.key);
     }
     std::string path;
     for (auto it = parts.rbegin(); it != parts.rend(); ++it) path += *it;
@@ -57,36 +68,95 @@ void check_unique_keys(const YAML::Node& root, const std::string& file) {
     constexpr std::size_t kShownChars = 240;
     if (path.size() > kShownChars) path = "..." + path.substr(path.size() - kShownChars);
     return path;
-  };
+  }
+
+ private:
+  std::vector<Container> containers_;
+  std::map<int, std::vector<std::size_t>> by_position_;
+};
+
+/// Refuses a mapping that gives one key twice, and a document whose aliases expand past a bound
+/// or into themselves. Duplicate keys: YAML 1.2 forbids them, but yaml-cpp keeps both and answers
+/// lookups with the first (deploy/vehicle.yaml had each `backoff_s` twice, 0.1 and 0.5, and
+/// nobody could tell which one ruled). Aliases are shared, not copied: aliases of aliases
+/// ("billion laughs") or an alias inside its own anchor expand without end for whoever walks the
+/// document. Each distinct container is visited once (iteratively: a fuzzed file nests deeply),
+/// and the expanded size is counted over that graph: linear in the text. Walking the expansion
+/// itself cost ~1 s per 100 000 nodes under ASan and made fuzz_config crawl.
+void check_document(const YAML::Node& root, const std::string& file) {
+  // No real config comes near this (the largest, deploy/all_in_one.yaml, has ~130 nodes).
+  constexpr std::uint64_t kMaxExpandedNodes = 100'000;
+  if (!root.IsMap() && !root.IsSequence()) return;
+  ContainerGraph graph;
+  graph.intern(root);
+  std::vector<std::size_t> todo{0};
   while (!todo.empty()) {
     const std::size_t at = todo.back();
     todo.pop_back();
-    const YAML::Node node = steps[at].node;
-    const auto push = [&](const YAML::Node& child, bool in_sequence, const YAML::Node& key, std::size_t index) {
-      if (steps.size() >= kMaxNodes) {
-        throw ConfigError(file, "", "at most " + std::to_string(kMaxNodes) + " nodes once aliases are expanded",
-                          "more (aliases of aliases, or one inside its own anchor)");
+    const YAML::Node node = graph[at].node;
+    const auto add = [&](const YAML::Node& child, bool in_sequence, const std::string& key, std::size_t index) {
+      if (!child.IsMap() && !child.IsSequence()) {
+        ++graph[at].scalars;
+        return;
       }
-      steps.push_back({child, at, in_sequence, key, index});
-      todo.push_back(steps.size() - 1);
+      const auto [id, fresh] = graph.intern(child);
+      graph[at].children.push_back(id);
+      if (!fresh) return;
+      ContainerGraph::Container& c = graph[id];
+      c.parent = at;
+      c.in_sequence = in_sequence;
+      c.key = key;
+      c.index = index;
+      todo.push_back(id);
     };
     if (node.IsMap()) {
       std::map<std::string, int> first_line;
       for (const auto& kv : node) {
+        const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string();
         if (kv.first.IsScalar()) {
-          const std::string& key = kv.first.Scalar();
           const int line = kv.first.Mark().line + 1;
           const auto [it, fresh] = first_line.emplace(key, line);
           if (!fresh) {
-            throw ConfigError(file, path_of(at, (at == 0 ? "" : ".") + key), "each key once in a mapping",
+            throw ConfigError(file, graph.path_of(at, (at == 0 ? "" : ".") + key), "each key once in a mapping",
                               "it twice (lines " + std::to_string(it->second) + " and " + std::to_string(line) + ")");
           }
         }
-        push(kv.second, false, kv.first.IsScalar() ? kv.first : YAML::Node(""), 0);
+        add(kv.second, false, key, 0);
       }
-    } else if (node.IsSequence()) {
-      for (std::size_t i = 0; i < node.size(); ++i) push(node[i], true, YAML::Node(""), i);
+    } else {
+      for (std::size_t i = 0; i < node.size(); ++i) add(node[i], true, "", i);
     }
+  }
+  // Expanded size, post-order over the graph; reaching a container still open is an alias inside
+  // its own anchor.
+  enum class Visit : std::uint8_t { kNew, kOpen, kDone };
+  std::vector<Visit> mark(graph.size(), Visit::kNew);
+  std::vector<std::uint64_t> expanded(graph.size(), 0);
+  std::vector<std::pair<std::size_t, std::size_t>> stack{{0, 0}};  // container, next child
+  mark[0] = Visit::kOpen;
+  while (!stack.empty()) {
+    auto& [id, next] = stack.back();
+    if (next < graph[id].children.size()) {
+      const std::size_t child = graph[id].children[next++];
+      if (mark[child] == Visit::kOpen) {
+        throw ConfigError(file, graph.path_of(child, ""), "aliases that end (no anchor inside itself)",
+                          "an alias to an enclosing anchor");
+      }
+      if (mark[child] == Visit::kNew) {
+        mark[child] = Visit::kOpen;
+        stack.emplace_back(child, 0);
+      }
+      continue;
+    }
+    std::uint64_t total = 1 + graph[id].scalars;
+    for (std::size_t child : graph[id].children) total = std::min(total + expanded[child], kMaxExpandedNodes + 1);
+    expanded[id] = total;
+    mark[id] = Visit::kDone;
+    stack.pop_back();
+  }
+  if (expanded[0] > kMaxExpandedNodes) {
+    throw ConfigError(file, "", "at most " + std::to_string(kMaxExpandedNodes) + " nodes once aliases are expanded",
+                      "more (aliases of aliases)");
   }
 }
 
@@ -138,7 +208,7 @@ Node Node::load_file(const std::string& path) {
   try {
     auto impl = std::make_shared<Impl>();
     impl->node = YAML::LoadFile(path);
-    check_unique_keys(impl->node, path);
+    check_document(impl->node, path);
     return Node(impl, path, "");
   } catch (const YAML::BadFile&) {
     throw ConfigError(path, "", "a readable YAML file", "cannot open it");
@@ -154,7 +224,7 @@ Node Node::from_string(const std::string& yaml_text, const std::string& source_n
   try {
     auto impl = std::make_shared<Impl>();
     impl->node = YAML::Load(yaml_text);
-    check_unique_keys(impl->node, source_name);
+    check_document(impl->node, source_name);
     return Node(impl, source_name, "");
   } catch (const YAML::ParserException& e) {
     throw ConfigError(source_name, "line " + std::to_string(e.mark.line + 1), "valid YAML", e.msg);

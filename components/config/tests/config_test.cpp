@@ -145,14 +145,17 @@ TEST(Config, AliasExpansionIsBounded) {
 }
 
 // An anchor holding its own alias is an endless nesting; found by fuzz_config as a 77-byte file
-// that took over 13 s (each node's path string was built as it was visited: O(depth^2)). Refused
-// by the node bound, and the walk is linear in the nodes it visits.
+// that took over 13 s (the check walked the expansion, building each node's path). Refused as
+// such, naming the anchor, after visiting each distinct container once.
 TEST(Config, AnAnchorInsideItselfIsRefused) {
   const std::string yaml = "a: &x {b: [1, 2.5, {in: *x}]}\nc: *x\n";
   try {
     mav::config::Node::from_string(yaml, "self.yaml");
     FAIL() << "a self-referencing anchor was accepted";
   } catch (const mav::config::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("nodes once aliases are expanded"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("an alias to an enclosing anchor"), std::string::npos) << e.what();
+    EXPECT_EQ(e.key(), "a");
   }
+  // One anchor used many times without nesting in itself is fine (each use is the same node).
+  EXPECT_NO_THROW(mav::config::Node::from_string("base: &b {k: 1}\nx: *b\ny: [*b, *b, {z: *b}]\n", "shared.yaml"));
 }
