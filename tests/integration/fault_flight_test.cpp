@@ -6,6 +6,7 @@
 // come from `mav eval faults`, docs/results.md): what is checked is that it recovers at all, and
 // in the right frame.
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -16,11 +17,27 @@
 TEST(FaultFlight, KilledEstimatorAndPlannerRejoinAndTheFlightGoesOnInTheSameFrame) {
   const std::string src = std::getenv("MAV_SOURCE_DIR") ? std::getenv("MAV_SOURCE_DIR") : ".";
   const std::string out = ::testing::TempDir() + "/fault_flight_" + std::to_string(::getpid());
-  std::filesystem::remove_all(out);
-  const auto r = mav::test::run_command(mav::test::bin_dir() + "/mav fly --mission " + src +
-                                        "/config/missions/demo.yaml --distance 40 --seed 1 "
-                                        "--fault kill:state_estimator@12 --fault kill:planner@24 --out " + out +
-                                        " --json");
+  const auto fly = [&] {
+    std::filesystem::remove_all(out);
+    return mav::test::run_command(mav::test::bin_dir() + "/mav fly --mission " + src +
+                                  "/config/missions/demo.yaml --distance 40 --seed 1 "
+                                  "--fault kill:state_estimator@12 --fault kill:planner@24 --out " + out + " --json");
+  };
+  auto r = fly();
+  // Fast DDS 2.9 (Debian, assertions on) aborts now and then in a lease-duration timer of a
+  // remote participant whose proxy has been cleared (PDP::check_remote_participant_liveliness,
+  // "GUID_t::unknown() != remote_participant_data->m_guid"): seen once, in the sensors process as
+  // the launcher began stopping this flight's components (a fresh-clone CI run, session 11; 0 of
+  // the reruns since). That abort, inside the library and only that one, earns one more flight;
+  // anything else fails at once.
+  if (r.exit_code != 0) {
+    const std::string log = mav::test::slurp(out + "/flight.log");
+    if (log.find("check_remote_participant_liveliness") != std::string::npos &&
+        log.find("Assertion") != std::string::npos) {
+      std::printf("[ note     ] Fast DDS's lease-timer assertion ended a component (docs/results.md): flying again\n");
+      r = fly();
+    }
+  }
   ASSERT_EQ(r.exit_code, 0) << r.err << "\n" << mav::test::slurp(out + "/flight.log");
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["end"], "distance reached") << r.out;
